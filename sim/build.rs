@@ -24,6 +24,9 @@ fn main() {
     // (module name) → (model label, patient label, model, push points)
     let mut plants: BTreeMap<String, (String, String, description::Model, Vec<String>)> =
         BTreeMap::new();
+    // (module name) → (model label, patient label, model): models with sub-models for
+    // the aquatic scenarios, generated as they are (a sub-model keeps no parameters).
+    let mut aquatic: BTreeMap<String, (String, String, description::Model)> = BTreeMap::new();
     for file in &files {
         println!("cargo:rerun-if-changed={}", file.display());
         let loaded = match description::load_scenario(file) {
@@ -52,6 +55,12 @@ fn main() {
         let module = format!("{}_for_{}", model.name, patient_name);
         let push_points: Vec<String> = match &loaded.scenario.kind {
             ScenarioKind::Balance(b) => b.push.iter().filter_map(|p| p.at.clone()).collect(),
+            ScenarioKind::Aquatic(_) => {
+                aquatic
+                    .entry(format!("{module}_aquatic"))
+                    .or_insert_with(|| (model.source.clone(), patient_label, model));
+                continue;
+            }
         };
         let entry = plants
             .entry(module)
@@ -69,18 +78,7 @@ fn main() {
     for (module, (model_label, patient_label, mut model, push_points)) in plants {
         parametric(&mut model, &push_points);
         model.name = module.clone();
-        let generated = match exodyn_codegen::generate(&model, &Default::default()) {
-            Ok(g) => g,
-            Err(e) => {
-                eprintln!("{e}");
-                std::process::exit(1);
-            }
-        };
-        let path = Path::new(&out_dir).join(format!("{module}.rs"));
-        if let Err(e) = exodyn_codegen::generate::write_if_changed(&path, &generated.code) {
-            eprintln!("{e}");
-            std::process::exit(1);
-        }
+        emit(&out_dir, &module, &model);
         index.push_str(&format!(
             "/// The parametric plant of `{model_label}` for `{patient_label}`.\n#[allow(clippy::approx_constant, clippy::excessive_precision, clippy::too_many_arguments, clippy::unreadable_literal, missing_docs, reason = \"generated code\")]\npub mod {module} {{\n    include!(concat!(env!(\"OUT_DIR\"), \"/{module}.rs\"));\n}}\n"
         ));
@@ -97,11 +95,84 @@ fn main() {
         ));
     }
     index.push_str("            _ => None,\n        }\n    };\n}\n");
+    aquatic_plants(&out_dir, &mut index, aquatic);
     let index_path = Path::new(&out_dir).join("plants.rs");
     if let Err(e) = exodyn_codegen::generate::write_if_changed(&index_path, &index) {
         eprintln!("{e}");
         std::process::exit(1);
     }
+}
+
+/// Generates `model` into `OUT_DIR/<module>.rs` (rewritten only if it changed); a
+/// failure ends the build with the generator's message.
+fn emit(out_dir: &str, module: &str, model: &description::Model) {
+    let generated = match exodyn_codegen::generate(model, &Default::default()) {
+        Ok(g) => g,
+        Err(e) => {
+            eprintln!("{e}");
+            std::process::exit(1);
+        }
+    };
+    let path = Path::new(out_dir).join(format!("{module}.rs"));
+    if let Err(e) = exodyn_codegen::generate::write_if_changed(&path, &generated.code) {
+        eprintln!("{e}");
+        std::process::exit(1);
+    }
+}
+
+/// The aquatic models: each generated with its sub-models, the table `AQUATIC` (module,
+/// model label, patient label, source and patient digests) and `with_aquatic!`, which
+/// builds the two legs of a module and calls `$f::<L, R, F, N>(left, right, full, …)`.
+fn aquatic_plants(
+    out_dir: &str,
+    index: &mut String,
+    models: BTreeMap<String, (String, String, description::Model)>,
+) {
+    let mut table = String::from("/// The aquatic models: (module, model label, patient label, source sha256, patient sha256).\npub const AQUATIC: &[(&str, &str, &str, &str, &str)] = &[\n");
+    let mut arms = String::new();
+    for (module, (model_label, patient_label, mut model)) in models {
+        let sub = |name: &str| {
+            model
+                .hydro
+                .as_ref()
+                .and_then(|h| h.sub_models.iter().find(|s| s.name == name))
+                .and_then(|s| {
+                    model
+                        .sub_model(s)
+                        .ok()
+                        .map(|m| (m.dof(), model.links[s.tip].name.clone()))
+                })
+        };
+        let (Some((sw_l, _)), Some((st_l, tip_l)), Some((sw_r, _)), Some((st_r, tip_r))) = (
+            sub("swing_left"),
+            sub("stance_left"),
+            sub("swing_right"),
+            sub("stance_right"),
+        ) else {
+            eprintln!("{model_label}: an aquatic scenario's model needs the sub-models swing_left, stance_left, swing_right, stance_right");
+            std::process::exit(1);
+        };
+        let n = model.dof();
+        let source_sha = exodyn_codegen::text::sha256_hex(model.source_text.as_bytes());
+        let patient_sha = model
+            .patient
+            .as_ref()
+            .map_or(String::new(), |p| p.sha256.clone());
+        model.name = module.clone();
+        emit(out_dir, &module, &model);
+        index.push_str(&format!(
+            "/// `{model_label}` for `{patient_label}`, with its sub-models.\n#[allow(clippy::approx_constant, clippy::excessive_precision, clippy::too_many_arguments, clippy::unreadable_literal, missing_docs, reason = \"generated code\")]\npub mod {module} {{\n    include!(concat!(env!(\"OUT_DIR\"), \"/{module}.rs\"));\n}}\n"
+        ));
+        table.push_str(&format!("    ({module:?}, {model_label:?}, {patient_label:?}, {source_sha:?}, {patient_sha:?}),\n"));
+        arms.push_str(&format!(
+            "            {module:?} => {{\n                use $crate::plants::{module} as m;\n                let left = exodyn_runtime::aquatic::Leg::<_, _, {sw_l}, {st_l}>::new(m::swing_left::Model::<f64>::new(), m::stance_left::Model::<f64>::new(), {tip_l:?});\n                let right = exodyn_runtime::aquatic::Leg::<_, _, {sw_r}, {st_r}>::new(m::swing_right::Model::<f64>::new(), m::stance_right::Model::<f64>::new(), {tip_r:?});\n                match (left, right) {{\n                    (Ok(l), Ok(r)) => Some($f::<_, _, m::Model<f64>, {n}>(&l, &r, m::Model::<f64>::new(), $($arg),*)),\n                    _ => None,\n                }}\n            }}\n"
+        ));
+    }
+    table.push_str("];\n\n");
+    index.push_str(&table);
+    index.push_str("/// Builds the legs of the aquatic module `$module` and calls `$f::<L, R, F, N>(&left, &right, full, $args…)`.\n#[macro_export]\nmacro_rules! with_aquatic {\n    ($module:expr, $f:ident ( $($arg:expr),* )) => {\n        match $module {\n");
+    index.push_str(&arms);
+    index.push_str("            _ => None,\n        }\n    };\n}\n");
 }
 
 /// Every inertial value of every link with mass a runtime parameter (the values the

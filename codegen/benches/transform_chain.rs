@@ -66,10 +66,7 @@ fn pipeline() -> Outcome {
     file.function(Function {
         name: "end_transform_jacobian".into(),
         doc: "d T / d q of the 30-link chain.".into(),
-        inputs: vec![Input {
-            name: "q".into(),
-            symbols: q,
-        }],
+        inputs: vec![Input::array("q", q)],
         outputs: vec![Quantity::matrix("d_end_d_q", &jacobian).expect("rectangular")],
     });
     let code = file.render(&g).expect("emits");

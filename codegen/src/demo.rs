@@ -112,14 +112,8 @@ impl TwoLinkPendulum {
             error,
         };
         let inputs = vec![
-            Input {
-                name: "q".into(),
-                symbols: self.q.clone(),
-            },
-            Input {
-                name: "p".into(),
-                symbols: self.params.clone(),
-            },
+            Input::array("q", self.q.clone()),
+            Input::array("p", self.params.clone()),
         ];
         let function = |name: &str, doc: &str, outputs: Vec<Quantity>| Function {
             name: name.into(),

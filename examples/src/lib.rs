@@ -2,14 +2,19 @@
 //! Cortex-M4F's single-precision FPU) and `f64`: the model quantities of one control tick,
 //! the thesis's balance controller on the generated model of its patient
 //! ([`exodyn_balance_step_f32`], one call per control period), and the plain-array
-//! baselines the runtime's nalgebra API is measured against. CI builds this crate for
+//! baselines the runtime's nalgebra API is measured against; and Kong's aquatic-therapy
+//! emulator for both legs on the generated sub-models of `kong7`
+//! ([`exodyn_aquatic_tick_f32`], one call per 1 ms tick). CI builds this crate for
 //! `thumbv7em-none-eabihf`, which proves the generated code and the controller compile,
 //! monomorphised, without `std` and without a heap; `firmware/` links them into an image
 //! with no reachable panic.
 #![no_std]
 #![deny(missing_docs)]
 
-use exodyn_generated::{cass5, cass5_fixed};
+use exodyn_generated::{cass5, cass5_fixed, kong7};
+use exodyn_runtime::aquatic::{
+    AquaticEmulator, AquaticInput, AquaticOutput, AquaticSettings, Leg, LegError,
+};
 use exodyn_runtime::control::{
     BalanceController, BalanceGains, BalanceInput, BalanceOutput, Saturation, SaturationScope,
 };
@@ -151,6 +156,50 @@ pub fn exodyn_law_arrays_f32(
     e_qd: &[f32; 5],
 ) -> [f32; 5] {
     core::array::from_fn(|i| (0..5).map(|j| s[i][j] * e_q[j] + d[i][j] * e_qd[j]).sum())
+}
+
+/// The left leg of `kong7`: its generated swing and stance sub-models.
+pub type KongLeftLeg<T> = Leg<kong7::swing_left::Model<T>, kong7::stance_left::Model<T>, 6, 3>;
+/// The right leg of `kong7`.
+pub type KongRightLeg<T> = Leg<kong7::swing_right::Model<T>, kong7::stance_right::Model<T>, 6, 3>;
+/// Kong's emulator for both legs of `kong7`.
+pub type AquaticF32 = AquaticEmulator<KongLeftLeg<f32>, KongRightLeg<f32>>;
+
+/// The emulator of both legs of `kong7` (the 75 kg, 1.75 m default patient) with Kong's
+/// actuated setting (`β_b = 0.3`, exact drag, ideal actuators; see
+/// [`AquaticSettings::for_body_weight`]).
+///
+/// # Errors
+/// [`LegError`] if the generated sub-models did not fit together (they do).
+pub fn aquatic_emulator<T: Real>(
+) -> Result<AquaticEmulator<KongLeftLeg<T>, KongRightLeg<T>>, LegError> {
+    let left = Leg::new(
+        kong7::swing_left::Model::new(),
+        kong7::stance_left::Model::new(),
+        "hat",
+    )?;
+    let right = Leg::new(
+        kong7::swing_right::Model::new(),
+        kong7::stance_right::Model::new(),
+        "hat",
+    )?;
+    let weight = kong7::total_mass::<T>() * T::lit(9.81);
+    Ok(AquaticEmulator::new(
+        left,
+        right,
+        AquaticSettings::for_body_weight(weight),
+    ))
+}
+
+/// One 1 ms tick of the aquatic-therapy loop for both legs (Kong S22): joint angles,
+/// rates and contact forces in, motor commands out.
+#[no_mangle]
+#[inline(never)]
+pub fn exodyn_aquatic_tick_f32(
+    emulator: &mut AquaticF32,
+    input: &AquaticInput<f32>,
+) -> AquaticOutput<f32> {
+    emulator.step(input)
 }
 
 #[cfg(test)]

@@ -1,6 +1,6 @@
 //! `no_std` runtime of exodyn: the scalar trait that generated dynamics code is written
-//! against, and (in later releases) the model traits, controllers and estimators that
-//! consume it.
+//! against, the model traits it implements, and what consumes them: the balance
+//! controller ([`control`]) and the aquatic-therapy emulator ([`aquatic`]).
 //!
 //! Nothing here allocates or panics; the crate builds for `thumbv7em-none-eabihf`.
 //!
@@ -16,13 +16,14 @@
 #![no_std]
 #![deny(missing_docs)]
 
+pub mod aquatic;
 pub mod control;
 pub mod linalg;
 mod model;
 mod real;
 
 pub use model::{
-    CentreOfMass, Energy, Kinematics, Linearisation, LqrDesign, Parameters, Plant, Pose,
-    RigidBodyDynamics,
+    CentreOfMass, DragMode, Energy, Hydrodynamics, Kinematics, Linearisation, LqrDesign,
+    Parameters, Plant, Pose, RigidBodyDynamics,
 };
 pub use real::Real;

@@ -150,3 +150,32 @@ pub trait LqrDesign<const N: usize>: Plant {
     /// `(∂g/∂q)(q*)` (N·m/rad).
     fn lqr_gravity_stiffness(&self) -> [[f64; N]; N];
 }
+
+/// Which drag law a [`Hydrodynamics`] model evaluates (Kong et al. 2010; SEEDS E2, E4).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DragMode {
+    /// The generalised force of the distributed quadratic drag, its sign kept (the
+    /// default: it never adds energy).
+    #[default]
+    Exact,
+    /// The paper's printed recursion, to reproduce its figures (it assists motion in
+    /// one direction).
+    Published,
+}
+
+/// Buoyancy and drag of a planar sub-model in water (`hydrodynamics:` in the
+/// description), in the sub-model's own coordinates.
+pub trait Hydrodynamics<const N: usize>: Plant {
+    /// Generalised force of buoyancy at immersion `beta_b` (0 dry, 1 fully immersed).
+    fn buoyancy(&self, q: &[Self::Real; N], beta_b: Self::Real) -> [Self::Real; N];
+    /// Generalised force of drag under `mode`.
+    fn drag(&self, q: &[Self::Real; N], qd: &[Self::Real; N], mode: DragMode) -> [Self::Real; N];
+    /// The largest Reynolds number of the drag lines (zero without lines).
+    fn reynolds_max(&self, q: &[Self::Real; N], qd: &[Self::Real; N]) -> Self::Real;
+    /// For each coordinate, the full model's coordinate it is (same value and sign), or
+    /// `None` for a virtual base coordinate.
+    fn full_coordinates(&self) -> &'static [Option<usize>];
+    /// A planar-base sub-model's virtual base axes in the world: forward (`base_x`), up
+    /// (`base_z`) and the normal `base_pitch` turns about; `None` for a fixed base.
+    fn base_axes(&self) -> Option<[[f64; 3]; 3]>;
+}

@@ -51,7 +51,9 @@ fn suite(c: &mut Criterion) {
 
     // One 10 s run on this thread: 10 000 control periods.
     let sc09 = &loaded[0];
-    let description::ScenarioKind::Balance(b) = &sc09.scenario.kind;
+    let description::ScenarioKind::Balance(b) = &sc09.scenario.kind else {
+        panic!("SC9 is a balance scenario");
+    };
     let spec = exodyn_sim::sweep::specs(b).remove(0);
     let support = exodyn_sim::balance::Support {
         anterior: 0.2,

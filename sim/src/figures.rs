@@ -210,3 +210,108 @@ pub fn stick(path: &Path, title: &str, run: &Run, frontal: bool) -> Result<(), S
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())
 }
+
+/// A stick-figure snapshot: its time (s) and its segments' end points `(x, z)` (m).
+pub type Snapshot = (f64, Vec<[(f64, f64); 2]>);
+
+/// Stick figures of line segments `(x, z)` (m) at successive times, side by side (each
+/// snapshot shifted 0.8 m forward of the previous one), coloured from early (blue) to
+/// late (orange), each labelled with its time, over the ground.
+///
+/// # Errors
+/// The drawing backend's error, as text.
+pub fn segments(path: &Path, title: &str, frames: &[Snapshot]) -> Result<(), String> {
+    let spacing = 0.8;
+    let shifted: Vec<Snapshot> = frames
+        .iter()
+        .enumerate()
+        .map(|(k, (t, segs))| {
+            let dx = k as f64 * spacing;
+            (
+                *t,
+                segs.iter()
+                    .map(|s| [(s[0].0 + dx, s[0].1), (s[1].0 + dx, s[1].1)])
+                    .collect(),
+            )
+        })
+        .collect();
+    let all = shifted.iter().flat_map(|(_, s)| s.iter().flatten());
+    let (mut x0, mut x1, mut z0, mut z1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for &(x, z) in all {
+        if x.is_finite() && z.is_finite() {
+            (x0, x1, z0, z1) = (x0.min(x), x1.max(x), z0.min(z), z1.max(z));
+        }
+    }
+    if !x0.is_finite() {
+        (x0, x1, z0, z1) = (-1.0, 1.0, -1.0, 1.0);
+    }
+    let width = (x1 - x0 + 0.4).max(1.0);
+    let height = z1 - z0 + 0.35;
+    let px = 1400u32;
+    let py = ((f64::from(px) * height / width) as u32 + 120).clamp(300, 900);
+    let root = SVGBackend::new(path, (px, py)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d((x0 - 0.2)..(x1 + 0.2), (z0 - 0.2)..(z1 + 0.15))
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_desc(format!("x, forward (m); snapshots {spacing} m apart"))
+        .y_desc("z, up (m)")
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    chart
+        .draw_series(LineSeries::new(
+            [(x0 - 0.2, z0), (x1 + 0.2, z0)],
+            RGBColor(120, 120, 120).stroke_width(1),
+        ))
+        .map_err(|e| e.to_string())?
+        .label("ground (lowest point drawn)")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(120, 120, 120)));
+    let n = shifted.len();
+    for (k, (t, segs)) in shifted.iter().enumerate() {
+        let col = colour(k, n);
+        for s in segs {
+            chart
+                .draw_series(LineSeries::new(s.iter().copied(), col.stroke_width(3)))
+                .map_err(|e| e.to_string())?;
+        }
+        let cx = segs.iter().flatten().map(|p| p.0).sum::<f64>() / (2 * segs.len().max(1)) as f64;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                format!("{t:.1} s"),
+                (cx - 0.1, z0 - 0.12),
+                ("sans-serif", 13),
+            )))
+            .map_err(|e| e.to_string())?;
+    }
+    for (k, label) in [(0, "first"), (n.saturating_sub(1), "last")] {
+        if n == 0 || (k == 0 && label == "last" && n == 1) {
+            continue;
+        }
+        let col = colour(k, n);
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+            .map_err(|e| e.to_string())?
+            .label(format!("{label} snapshot, t = {:.1} s", shifted[k].0))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(180, 180, 180))
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())
+}

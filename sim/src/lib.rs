@@ -13,6 +13,7 @@
 //! **Invariant:** the plant is never the interpreter: it is the generated code a firmware
 //! would run, in `f64`.
 
+pub mod aquatic;
 pub mod balance;
 pub mod figures;
 pub mod report;
@@ -38,6 +39,8 @@ pub enum SimError {
     /// The scenario's model and patient are not among the compiled plants, or changed
     /// since they were compiled.
     NotCompiled(String),
+    /// The scenario is of another kind than the call expects.
+    WrongKind(&'static str),
     /// Writing the outputs failed.
     Output {
         /// The path.
@@ -52,6 +55,7 @@ impl std::fmt::Display for SimError {
         match self {
             SimError::Description(d) => write!(f, "{d}"),
             SimError::NotCompiled(m) => write!(f, "error: {m}"),
+            SimError::WrongKind(expected) => write!(f, "error: not a `{expected}` scenario"),
             SimError::Output { path, reason } => {
                 write!(
                     f,
@@ -89,8 +93,10 @@ pub fn simulate(
     loaded: &LoadedScenario,
     progress: bool,
 ) -> Result<(Vec<Run>, Vec<String>), SimError> {
+    let ScenarioKind::Balance(b) = &loaded.scenario.kind else {
+        return Err(SimError::WrongKind("balance"));
+    };
     let module = plant_module(loaded)?;
-    let ScenarioKind::Balance(b) = &loaded.scenario.kind;
     let specs = sweep::specs(b);
     let support = support(loaded);
     let scenario = &loaded.scenario;
@@ -192,9 +198,12 @@ fn support(loaded: &LoadedScenario) -> Support {
 /// [`SimError`].
 pub fn run_scenario(path: &Path, out: &Path, progress: bool) -> Result<Finished, SimError> {
     let loaded = description::load_scenario(path).map_err(SimError::Description)?;
+    let b = match &loaded.scenario.kind {
+        ScenarioKind::Balance(b) => b,
+        ScenarioKind::Aquatic(a) => return write_aquatic(&loaded, a, out),
+    };
     let (runs, joints) = simulate(&loaded, progress)?;
     let joints: Vec<&str> = joints.iter().map(String::as_str).collect();
-    let ScenarioKind::Balance(b) = &loaded.scenario.kind;
     let scenario = &loaded.scenario;
     let (reports_md, reports_json) = report::reports(b, &runs, &joints);
     let summary = report::markdown(scenario, &runs, &joints, &reports_md);
@@ -210,14 +219,167 @@ pub fn run_scenario(path: &Path, out: &Path, progress: bool) -> Result<Finished,
         report::json(scenario, &runs, &joints, reports_json).into_bytes(),
     ));
     files.push(("summary.md".into(), summary.clone().into_bytes()));
+    let written = write_all(out, &files, |dir| draw(scenario, &runs, &joints, dir))?;
+    Ok(Finished {
+        runs: runs.len(),
+        stable: runs.iter().filter(|r| r.outcome.stable).count(),
+        summary,
+        reports: reports_md,
+        files: written,
+    })
+}
+
+/// The runs of an aquatic scenario (one per drag law), computed but not written.
+///
+/// # Errors
+/// [`SimError`] when the scenario is not aquatic or its model is not compiled.
+pub fn simulate_aquatic(loaded: &LoadedScenario) -> Result<Vec<aquatic::AquaticRun>, SimError> {
+    let ScenarioKind::Aquatic(a) = &loaded.scenario.kind else {
+        return Err(SimError::WrongKind("aquatic"));
+    };
+    let model = &loaded.loaded.model;
+    let patient = model
+        .patient
+        .as_ref()
+        .map_or(String::new(), |p| p.source.clone());
+    let found = plants::AQUATIC
+        .iter()
+        .find(|(_, m, p, _, _)| *m == model.source && *p == patient);
+    let Some((module, _, _, source_sha, patient_sha)) = found else {
+        return Err(SimError::NotCompiled(format!(
+            "the simulator has no compiled aquatic model of {} for {}; scenarios in descriptions/scenarios/ are compiled in when the simulator is built: add the scenario there and rebuild",
+            one_line(&model.source),
+            if patient.is_empty() { "no patient".to_string() } else { one_line(&patient).into_owned() },
+        )));
+    };
+    let current = exodyn_codegen::text::sha256_hex(model.source_text.as_bytes());
+    if *source_sha != current
+        || *patient_sha
+            != model
+                .patient
+                .as_ref()
+                .map_or(String::new(), |p| p.sha256.clone())
+    {
+        return Err(SimError::NotCompiled(format!(
+            "{} or its patient changed since the simulator was built; rebuild it (`cargo build --release`)",
+            one_line(&model.source)
+        )));
+    }
+    // Each leg's full coordinates (hip, knee, ankle), from its swing sub-model.
+    let leg = |name: &str| -> Option<[usize; 3]> {
+        let spec = model
+            .hydro
+            .as_ref()?
+            .sub_models
+            .iter()
+            .find(|s| s.name == name)?;
+        let sub = model.sub_model(spec).ok()?;
+        let full: Vec<usize> = sub
+            .sub_model_of?
+            .coordinates
+            .into_iter()
+            .flatten()
+            .collect();
+        full.try_into().ok()
+    };
+    let (Some(l), Some(r)) = (leg("swing_left"), leg("swing_right")) else {
+        return Err(SimError::NotCompiled(
+            "the model's swing sub-models do not move three joints each".into(),
+        ));
+    };
+    let g = model.gravity.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let weight = model.links.iter().map(|k| k.inertial.mass).sum::<f64>() * g;
+    let scenario = &loaded.scenario;
+    with_aquatic!(*module, run_aquatic(scenario, a, model, [l, r], weight))
+        .ok_or_else(|| SimError::NotCompiled(format!("the legs of `{module}` do not assemble")))
+}
+
+#[allow(
+    clippy::too_many_arguments,
+    reason = "called by with_aquatic!, which passes the legs first"
+)]
+fn run_aquatic<L, R, F, const N: usize>(
+    left: &L,
+    right: &R,
+    full: F,
+    scenario: &description::Scenario,
+    a: &description::Aquatic,
+    model: &description::Model,
+    legs: [[usize; 3]; 2],
+    weight: f64,
+) -> Vec<aquatic::AquaticRun>
+where
+    L: exodyn_runtime::aquatic::LegModels<Real = f64> + Clone,
+    R: exodyn_runtime::aquatic::LegModels<Real = f64> + Clone,
+    F: exodyn_runtime::Kinematics<N, Real = f64>,
+{
+    let body = aquatic::Body {
+        model: full,
+        description: model,
+        legs,
+        weight,
+    };
+    aquatic::run_all::<L, R, F, N>(scenario, a, left, right, &body)
+}
+
+/// Runs an aquatic scenario and writes its outputs into `out`, all or nothing.
+fn write_aquatic(
+    loaded: &LoadedScenario,
+    a: &description::Aquatic,
+    out: &Path,
+) -> Result<Finished, SimError> {
+    let runs = simulate_aquatic(loaded)?;
+    let scenario = &loaded.scenario;
+    let summary = aquatic::output::markdown(scenario, a, &runs);
+    let mut files: Vec<(String, Vec<u8>)> = runs
+        .iter()
+        .map(|r| {
+            (
+                format!("runs/{}.csv", aquatic::output::run_name(r.law)),
+                aquatic::output::csv(r).into_bytes(),
+            )
+        })
+        .collect();
+    files.push((
+        "summary.json".into(),
+        aquatic::output::json(scenario, a, &runs).into_bytes(),
+    ));
+    files.push(("summary.md".into(), summary.clone().into_bytes()));
+    let written = write_all(out, &files, |dir| {
+        std::fs::create_dir_all(dir).map_err(|e| SimError::Output {
+            path: dir.to_path_buf(),
+            reason: e.to_string(),
+        })?;
+        aquatic::output::draw(scenario, a, &runs, dir).map_err(|reason| SimError::Output {
+            path: dir.to_path_buf(),
+            reason,
+        })
+    })?;
+    Ok(Finished {
+        runs: runs.len(),
+        stable: runs.iter().filter(|r| r.findings.faults == 0).count(),
+        summary: summary.clone(),
+        reports: summary,
+        files: written,
+    })
+}
+
+/// Writes `files` and the figures `draw` makes in a `figures/` directory into a staging
+/// directory beside `out`, then swaps it into place: all or nothing. Returns the files
+/// written, relative to `out`.
+fn write_all(
+    out: &Path,
+    files: &[(String, Vec<u8>)],
+    draw: impl FnOnce(&Path) -> Result<Vec<String>, SimError>,
+) -> Result<Vec<String>, SimError> {
     let staging = staging_dir(out)?;
     let result = (|| -> Result<Vec<String>, SimError> {
         let mut written = Vec::new();
-        for (rel, bytes) in &files {
+        for (rel, bytes) in files {
             write(&staging.join(rel), bytes)?;
             written.push(rel.clone());
         }
-        for rel in draw(scenario, &runs, &joints, &staging.join("figures"))? {
+        for rel in draw(&staging.join("figures"))? {
             written.push(format!("figures/{rel}"));
         }
         swap(out, &staging)?;
@@ -226,14 +388,7 @@ pub fn run_scenario(path: &Path, out: &Path, progress: bool) -> Result<Finished,
     if result.is_err() {
         let _ = std::fs::remove_dir_all(&staging);
     }
-    let written = result?;
-    Ok(Finished {
-        runs: runs.len(),
-        stable: runs.iter().filter(|r| r.outcome.stable).count(),
-        summary,
-        reports: reports_md,
-        files: written,
-    })
+    result
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), SimError> {

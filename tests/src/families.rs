@@ -230,10 +230,7 @@ pub fn compiled_source() -> Result<String, String> {
         file.function(Function {
             name: "eval".into(),
             doc: format!("Family `{}`.", f.name),
-            inputs: vec![Input {
-                name: "x".into(),
-                symbols: f.inputs.clone(),
-            }],
+            inputs: vec![Input::array("x", f.inputs.clone())],
             outputs: vec![Quantity::vector("y", f.outputs.clone())],
         });
         let code = file

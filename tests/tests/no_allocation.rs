@@ -1,6 +1,7 @@
 //! Generated code and the runtime's controllers never allocate: a counting global
 //! allocator sees no allocation across every generated call of the Cass models and a
-//! thousand balance-controller steps (pushes, saturation, faults), in f64 and f32.
+//! thousand balance-controller steps (pushes, saturation, faults) and aquatic-emulator
+//! ticks (Kong), in f64 and f32.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -127,4 +128,61 @@ fn balance_controller_steps_do_not_allocate() {
     let ((a, b), allocations) = counting(|| (balance_steps::<f64>(), balance_steps::<f32>()));
     assert!(a.is_finite() && b.is_finite());
     assert_eq!(allocations, 0, "the controller allocated");
+}
+
+/// A thousand aquatic-emulator ticks for both legs (Kong): sitting, standing, walking
+/// contacts, both drag modes, an immersion change, a NaN and an out-of-range angle.
+fn aquatic_ticks<T: Real>() -> T {
+    use exodyn_generated::kong7;
+    use exodyn_runtime::aquatic::{
+        AquaticEmulator, AquaticInput, AquaticSettings, Leg, LegSensors,
+    };
+    use exodyn_runtime::DragMode;
+    let left = Leg::<_, _, 6, 3>::new(
+        kong7::swing_left::Model::<T>::new(),
+        kong7::stance_left::Model::new(),
+        "hat",
+    );
+    let right = Leg::<_, _, 6, 3>::new(
+        kong7::swing_right::Model::<T>::new(),
+        kong7::stance_right::Model::new(),
+        "hat",
+    );
+    let (Ok(left), Ok(right)) = (left, right) else {
+        return T::lit(f64::NAN);
+    };
+    let mut e = AquaticEmulator::new(left, right, AquaticSettings::for_body_weight(T::lit(736.0)));
+    let mut sum = T::zero();
+    for tick in 0..1000u32 {
+        match tick {
+            400 => e.set_drag_mode(DragMode::Published),
+            600 => e.set_immersion(T::lit(0.8)),
+            _ => {}
+        }
+        let x = T::lit(0.002 * f64::from(tick % 300));
+        let mut sensors = LegSensors {
+            angle: [x, T::lit(2.0) * x, T::lit(0.2) * x],
+            rate: [T::one(), -T::one(), T::lit(0.5)],
+            contact: T::lit(f64::from(tick % 800)),
+        };
+        if tick == 500 {
+            sensors.rate[0] = T::lit(f64::NAN);
+        }
+        if tick == 501 {
+            sensors.angle[1] = T::lit(4.0);
+        }
+        let out = e.step(&AquaticInput {
+            left: sensors,
+            right: sensors,
+        });
+        sum += out.left.command[1] + out.right.command[0];
+    }
+    sum
+}
+
+#[test]
+fn aquatic_ticks_do_not_allocate() {
+    let ((a, b), allocations) = counting(|| (aquatic_ticks::<f64>(), aquatic_ticks::<f32>()));
+    assert!(a.is_finite() && b.is_finite());
+    assert_eq!(allocations, 0, "the aquatic emulator allocated");
 }

@@ -59,29 +59,17 @@ fn misuse_error_messages() {
         inputs,
         outputs,
     };
-    let q_input = Input {
-        name: "q".into(),
-        symbols: vec![q],
-    };
+    let q_input = Input::array("q", vec![q]);
     let cases = [
         function(vec![Quantity::scalar("y", y)], vec![q_input.clone()]),
         function(vec![Quantity::scalar("y", bad)], vec![q_input.clone()]),
         function(
             vec![Quantity::scalar("y", s)],
-            vec![
-                q_input.clone(),
-                Input {
-                    name: "again".into(),
-                    symbols: vec![q],
-                },
-            ],
+            vec![q_input.clone(), Input::array("again", vec![q])],
         ),
         function(
             vec![Quantity::scalar("y", s)],
-            vec![Input {
-                name: "q".into(),
-                symbols: vec![s],
-            }],
+            vec![Input::array("q", vec![s])],
         ),
         function(
             vec![Quantity {
@@ -93,10 +81,7 @@ fn misuse_error_messages() {
         ),
         function(
             vec![Quantity::scalar("y", s)],
-            vec![Input {
-                name: "q°".into(),
-                symbols: vec![q],
-            }],
+            vec![Input::array("q°", vec![q])],
         ),
     ];
     for f in cases {
@@ -165,4 +150,46 @@ fn cass5_fixed_generated_source() {
     let model = load("descriptions/reference/cass5_fixed.yaml");
     let generated = exodyn_codegen::generate(&model, &Default::default()).unwrap();
     insta::assert_snapshot!(generated.code);
+}
+
+/// Kong's swing leg as the generator derives it from `kong7.yaml`: the operation counts
+/// of its functions and the equations of buoyancy (`beta_b` the immersion) and of the
+/// exact drag (SEEDS E2, E4), as a reviewer reads them.
+#[test]
+fn kong7_swing_sub_model_buoyancy_and_drag_equations() {
+    use exodyn_codegen::mechanics::FunctionId;
+    let model = load("descriptions/models/kong7.yaml");
+    let spec = model
+        .hydro
+        .as_ref()
+        .unwrap()
+        .sub_models
+        .iter()
+        .find(|s| s.name == "swing_left")
+        .unwrap();
+    let swing = model.sub_model(spec).unwrap();
+    let generated = exodyn_codegen::generate(&swing, &Default::default()).unwrap();
+    let mut text = format!(
+        "sub-model {} of {} (coordinates {:?})\n\n",
+        swing.name,
+        model.name,
+        swing.joint_names()
+    );
+    for (name, c) in generated.op_counts() {
+        if name.starts_with("buoyancy") || name.starts_with("drag") || name.starts_with("reynolds")
+        {
+            text.push_str(&format!(
+                "{name:<24} add {:>5} mul {:>5} div {:>3} sin_cos {:>3}\n",
+                c.add, c.mul, c.div, c.sin_cos
+            ));
+        }
+    }
+    let d = &generated.derivation;
+    let mut quantities = Vec::new();
+    for id in [FunctionId::Buoyancy, FunctionId::Drag] {
+        quantities.extend(d.function(&id).unwrap().outputs.clone());
+    }
+    text.push('\n');
+    text.push_str(&d.graph.print_equations(&quantities).unwrap());
+    insta::assert_snapshot!(text);
 }

@@ -15,7 +15,7 @@ mod patient;
 pub(crate) mod solids;
 pub mod tables;
 
-pub use body::{Body, Dimensions, Issue, Method, SegmentInertia, Sourced, TableChoice};
+pub use body::{Body, Dimensions, FlowLine, Issue, Method, SegmentInertia, Sourced, TableChoice};
 pub use inertia::{principal_moments, MassDistribution};
 pub use patient::{BodyMeasurements, Patient, SegmentMeasurements};
 pub use solids::{MassProperties, Solid, BODY_DENSITY};

@@ -154,6 +154,7 @@ mod model;
 mod patient;
 mod scenario;
 mod schema;
+mod submodel;
 mod validate;
 
 #[cfg(test)]
@@ -164,13 +165,16 @@ use std::path::Path;
 pub use chain::{chain_yaml, ChainAxes};
 pub use diagnostic::{Diagnostic, Diagnostics, Severity};
 pub use model::{
-    Frame, Joint, JointKind, Link, LqrSpec, Model, ParameterField, PatientRef, Pose, QuantityKind,
-    SymbolicParameter, CUBIC_DOF_LIMIT,
+    BaseMotion, BuoyantBody, DragLine, Frame, Hydrodynamics, Joint, JointKind, Link, LqrSpec,
+    Model, ParameterField, PatientRef, Pose, QuantityKind, SubModelOf, SubModelSpec,
+    SymbolicParameter, VolumeSource, CUBIC_DOF_LIMIT, SEGMENT_DRAG_COEFFICIENT, WATER_DENSITY,
+    WATER_KINEMATIC_VISCOSITY,
 };
 pub use patient::{load_patient, parse_patient, PatientSource};
 pub use scenario::{
-    load_scenario, parse_scenario, Balance, Direction, Limits, LoadedScenario, Push,
-    SaturationSpec, Scenario, ScenarioKind, Sweep, FIGURE_KINDS,
+    load_scenario, parse_scenario, ActuatorSpec, Aquatic, Balance, Direction, DragLaw, Limits,
+    LoadedScenario, Motion, PelvisSpec, Push, SaturationSpec, Scenario, ScenarioKind, Sweep,
+    AQUATIC_FIGURE_KINDS, AQUATIC_SUB_MODELS, FIGURE_KINDS,
 };
 pub use validate::{SegmentUse, Side};
 

@@ -198,6 +198,14 @@ pub enum QuantityKind {
     Linearisation,
     /// Cass's form `A qdd + B qd qd + C qd² − G = T`.
     CassForm,
+    /// Generalised force of buoyancy, `β_b` a runtime argument (sub-models with
+    /// hydrodynamics only).
+    Buoyancy,
+    /// Generalised force of quadratic drag, exact and as published (sub-models with
+    /// hydrodynamics only).
+    Drag,
+    /// Reynolds number of every drag line (sub-models with hydrodynamics only).
+    Reynolds,
 }
 
 impl QuantityKind {
@@ -218,9 +226,20 @@ impl QuantityKind {
         QuantityKind::CassForm,
     ];
 
+    /// The hydrodynamic quantities, generated for the sub-models of a model's
+    /// `hydrodynamics:` section (never listed in `generate:`).
+    pub const HYDRO: [QuantityKind; 3] = [
+        QuantityKind::Buoyancy,
+        QuantityKind::Drag,
+        QuantityKind::Reynolds,
+    ];
+
     /// The name used in model files.
     pub fn name(self) -> &'static str {
         match self {
+            QuantityKind::Buoyancy => "buoyancy",
+            QuantityKind::Drag => "drag",
+            QuantityKind::Reynolds => "reynolds",
             QuantityKind::Kinematics => "kinematics",
             QuantityKind::CentreOfMass => "com",
             QuantityKind::CentreOfMassJacobian => "com_jacobian",
@@ -307,6 +326,117 @@ pub struct Model {
     pub patient: Option<PatientRef>,
     /// LQR weights of the model's `control: lqr:` section, if any.
     pub lqr: Option<LqrSpec>,
+    /// The water and what of the model meets it (`hydrodynamics:`), if any.
+    pub hydro: Option<Hydrodynamics>,
+    /// For a sub-model derived by [`Model::sub_model`]: where it came from.
+    pub sub_model_of: Option<SubModelOf>,
+}
+
+/// Density of water at 30 °C (kg/m³; Kong et al. 2010, eq. 1).
+pub const WATER_DENSITY: f64 = 995.7;
+/// Kinematic viscosity of water at 30 °C (m²/s; Kong et al. 2010, eq. 4, read as
+/// kinematic: SEEDS E9).
+pub const WATER_KINEMATIC_VISCOSITY: f64 = 8.009e-7;
+/// Drag coefficient of a body segment (Kong et al. 2010, eq. 5).
+pub const SEGMENT_DRAG_COEFFICIENT: f64 = 0.2;
+
+/// The water a model is immersed in and what of it meets the water (`hydrodynamics:`),
+/// every geometric value in link frames of the model it belongs to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Hydrodynamics {
+    /// Water density ρ_w (kg/m³).
+    pub water_density: f64,
+    /// Kinematic viscosity ν_w (m²/s).
+    pub kinematic_viscosity: f64,
+    /// Body density ρ_b (kg/m³), for volumes from masses.
+    pub body_density: f64,
+    /// Where the volumes came from.
+    pub volume: VolumeSource,
+    /// Lines along which drag is integrated.
+    pub lines: Vec<DragLine>,
+    /// Bodies on which buoyancy acts.
+    pub bodies: Vec<BuoyantBody>,
+    /// Sub-models to generate (`sub_models:`), derived by [`Model::sub_model`].
+    pub sub_models: Vec<SubModelSpec>,
+}
+
+/// Where buoyant volumes come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VolumeSource {
+    /// Each segment's solid (a segment without one: its mass over ρ_b).
+    Solids,
+    /// Every segment's mass over ρ_b (Kong's single ratio ρ_w/ρ_b).
+    Density,
+}
+
+/// A straight line of a link along which quadratic cross-flow drag is integrated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DragLine {
+    /// The link (index in [`Model::links`]).
+    pub link: usize,
+    /// What it is (the segment or part), for docs and diagnostics.
+    pub name: String,
+    /// First point, link frame (m).
+    pub start: [f64; 3],
+    /// Unit direction, link frame.
+    pub direction: [f64; 3],
+    /// Length (m).
+    pub length: f64,
+    /// Width presented to the flow at the start and at the end (m), linear between.
+    pub width: [f64; 2],
+    /// Drag coefficient C_d.
+    pub coefficient: f64,
+}
+
+/// A volume of a link on which buoyancy acts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BuoyantBody {
+    /// The link (index in [`Model::links`]).
+    pub link: usize,
+    /// What it is, for docs.
+    pub name: String,
+    /// Volume (m³).
+    pub volume: f64,
+    /// Centre of buoyancy (the volume's centroid), link frame (m).
+    pub centre: [f64; 3],
+}
+
+/// A sub-model to derive from the model's tree (`hydrodynamics.sub_models`): the chain
+/// from `base` (which becomes the fixed base, or the link a virtual planar base carries)
+/// to `tip`, re-rooted at `base`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SubModelSpec {
+    /// Module name (an identifier).
+    pub name: String,
+    /// The base link (index in [`Model::links`]).
+    pub base: usize,
+    /// The last link of the chain.
+    pub tip: usize,
+    /// How the base moves.
+    pub base_motion: BaseMotion,
+}
+
+/// How a sub-model's base moves.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BaseMotion {
+    /// Fixed where the model's zero pose puts it (a stance foot flat on the ground).
+    Fixed,
+    /// Three leading coordinates `base_x`, `base_z` (m) and `base_pitch` (rad) in the
+    /// plane of the chain, zero at the model's zero pose, whose values and rates the
+    /// caller supplies (a swing leg hanging from a moving pelvis, SEEDS E7, E18).
+    Planar,
+}
+
+/// Where a sub-model came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SubModelOf {
+    /// The full model's name.
+    pub model: String,
+    /// For each coordinate of the sub-model, the full model's coordinate it is (same
+    /// value, same sign), or `None` for a virtual base coordinate.
+    pub coordinates: Vec<Option<usize>>,
+    /// How the base moves.
+    pub base_motion: BaseMotion,
 }
 
 /// The weights and pose of an LQR design (`control: lqr:`), in coordinate order: the

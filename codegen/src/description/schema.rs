@@ -25,6 +25,85 @@ pub(crate) struct ModelFile {
     pub patient: Option<String>,
     pub anthropometry: Option<AnthropometryDesc>,
     pub control: Option<ControlDesc>,
+    pub hydrodynamics: Option<HydroDesc>,
+}
+
+/// `hydrodynamics`: the water, what of the model meets it, and the sub-models whose
+/// buoyancy and drag are generated.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct HydroDesc {
+    pub water_density: Option<f64>,
+    pub kinematic_viscosity: Option<f64>,
+    pub volume: Option<String>,
+    pub body_density: Option<f64>,
+    pub drag_coefficient: Option<f64>,
+    pub immersed: Option<Vec<String>>,
+    pub links: Option<std::collections::BTreeMap<String, HydroLinkDesc>>,
+    pub sub_models: Option<std::collections::BTreeMap<String, SubModelDesc>>,
+}
+
+/// `hydrodynamics.links.<link>`: one link's drag settings.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct HydroLinkDesc {
+    pub drag_coefficient: Option<f64>,
+    pub width: Option<Width>,
+    pub line: Option<LineDesc>,
+}
+
+/// `hydrodynamics.links.<link>.line`: a drag line given by hand (link frame).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct LineDesc {
+    pub from: [Length; 3],
+    pub to: [Length; 3],
+    pub width: Width,
+}
+
+/// A width: one number (constant) or `[start, end]`.
+#[derive(Debug)]
+pub(crate) enum Width {
+    Constant(f64),
+    Ends(Vec<f64>),
+}
+
+impl<'de> Deserialize<'de> for Width {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Width;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a width in metres or [start, end] widths")
+            }
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<Width, E> {
+                Ok(Width::Constant(v))
+            }
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<Width, E> {
+                Ok(Width::Constant(v as f64))
+            }
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<Width, E> {
+                Ok(Width::Constant(v as f64))
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<Width, A::Error> {
+                let mut out = Vec::new();
+                while let Some(x) = seq.next_element::<f64>()? {
+                    out.push(x);
+                }
+                Ok(Width::Ends(out))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// `hydrodynamics.sub_models.<name>`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SubModelDesc {
+    pub base: String,
+    pub tip: String,
+    pub base_motion: Option<String>,
 }
 
 /// `control`: controllers designed at build time.

@@ -25,7 +25,7 @@
 //! file.function(Function {
 //!     name: "gravity_torque".into(),
 //!     doc: "Gravity torque of a point-mass pendulum (N·m).".into(),
-//!     inputs: vec![Input { name: "q".into(), symbols: vec![q] }],
+//!     inputs: vec![Input::array("q", vec![q])],
 //!     outputs: vec![Quantity::scalar("tau", torque)],
 //! });
 //! let code = file.render(&g).unwrap();
@@ -37,7 +37,7 @@
 //! file.function(Function {
 //!     name: "f".into(),
 //!     doc: String::new(),
-//!     inputs: vec![Input { name: "q".into(), symbols: vec![q] }],
+//!     inputs: vec![Input::array("q", vec![q])],
 //!     outputs: vec![Quantity::scalar("y", bad)],
 //! });
 //! assert!(file.render(&g).unwrap_err().to_string().contains("`m`"));
@@ -54,13 +54,36 @@ use crate::text::{one_line, sha256_hex, to_identifier as ident};
 /// Version of the generator, written into every header.
 pub const GENERATOR_VERSION: &str = env!("CARGO_PKG_VERSION");
 
-/// One input argument of an emitted function: a fixed-size array of symbols.
+/// One input argument of an emitted function: a fixed-size array of symbols
+/// (`q: &[T; N]`), or one symbol passed by value (`beta_b: T`, [`Input::scalar`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Input {
     /// Argument name, e.g. `q`.
     pub name: String,
     /// The symbol at each position of the array.
     pub symbols: Vec<Id>,
+    /// Passed by value: one symbol, the argument named after it.
+    pub scalar: bool,
+}
+
+impl Input {
+    /// An array argument `name: &[T; N]` of `symbols`.
+    pub fn array(name: &str, symbols: Vec<Id>) -> Input {
+        Input {
+            name: name.to_string(),
+            symbols,
+            scalar: false,
+        }
+    }
+
+    /// A scalar argument `name: T`, the value of `symbol`, whose name it must have.
+    pub fn scalar(name: &str, symbol: Id) -> Input {
+        Input {
+            name: name.to_string(),
+            symbols: vec![symbol],
+            scalar: true,
+        }
+    }
 }
 
 /// One function to emit.

@@ -45,6 +45,13 @@ pub(super) fn function(
         }
         arg_names.push(arg);
         graph.check_ids(&input.symbols).map_err(sym_err)?;
+        if input.scalar && input.symbols.len() != 1 {
+            return Err(EmitError::NotASymbol {
+                function: fname.clone(),
+                input: input.name.clone(),
+                position: input.symbols.len().min(1),
+            });
+        }
         for (position, &id) in input.symbols.iter().enumerate() {
             let s = graph.as_symbol(id).ok_or_else(|| EmitError::NotASymbol {
                 function: fname.clone(),
@@ -53,6 +60,23 @@ pub(super) fn function(
             })?;
             let name = &graph.symbol_info(s).name;
             let local = ident(name).map_err(|r| name_err("symbol", name, r))?;
+            // A scalar argument is the symbol's local itself: it must carry its name.
+            if input.scalar {
+                if local != arg_names.last().cloned().unwrap_or_default() {
+                    return Err(name_err(
+                        "scalar input",
+                        &input.name,
+                        format!("a scalar input is named after its symbol `{name}`"),
+                    ));
+                }
+                if symbol_local.insert(s, local).is_some() {
+                    return Err(EmitError::SymbolBoundTwice {
+                        function: fname.clone(),
+                        symbol: name.clone(),
+                    });
+                }
+                continue;
+            }
             if symbol_local.insert(s, local.clone()).is_some() || !taken.insert(local) {
                 return Err(EmitError::SymbolBoundTwice {
                     function: fname.clone(),
@@ -131,6 +155,10 @@ pub(super) fn function(
         } else {
             format!("_{arg}")
         });
+        if input.scalar {
+            params.push(quote! { #arg_ident: T });
+            continue;
+        }
         params.push(quote! { #arg_ident: &[T; #n] });
         if any_used {
             let pattern = input.symbols.iter().map(|&id| match graph.as_symbol(id) {
@@ -465,7 +493,12 @@ fn doc_lines(graph: &Graph, f: &Function) -> Vec<String> {
             .filter_map(|&id| graph.as_symbol(id))
             .map(|s| format!("`{}`", graph.symbol_info(s).name))
             .collect();
-        doc.push(format!(" - `{}`: [{}]", input.name, symbols.join(", ")));
+        // No brackets: rustdoc would take `[`x`]` for a link.
+        if input.scalar {
+            doc.push(format!(" - `{}`: a scalar", input.name));
+        } else {
+            doc.push(format!(" - `{}`: {}", input.name, symbols.join(", ")));
+        }
     }
     doc.push(String::new());
     doc.push(if f.outputs.len() == 1 {

@@ -188,6 +188,9 @@ pub(super) fn model_items(model: &Model, d: &Derivation, runtime: &syn::Path) ->
             }
         });
     }
+    let hydro_items = hydro_items(model, d, runtime);
+    impls.extend(hydro_items.0);
+    let sub_model_consts = hydro_items.1;
     let frame_names = pose_frames(d);
     let frames_lit = Literal::usize_unsuffixed(frame_names.len());
     let jac_names = jacobian_frames(d);
@@ -228,9 +231,120 @@ pub(super) fn model_items(model: &Model, d: &Derivation, runtime: &syn::Path) ->
         pub const SOURCE_SHA256: &str = #source_sha;
         /// SHA-256 of the patient file the model was sized for (empty without one).
         pub const PATIENT_SHA256: &str = #patient_sha;
+        #sub_model_consts
         #struct_def
         #impls
     }
+}
+
+/// A sub-model's constants (where it came from, its drag lines, its plane) and its
+/// `Hydrodynamics` implementation.
+fn hydro_items(model: &Model, d: &Derivation, runtime: &syn::Path) -> (TokenStream, TokenStream) {
+    let n_lit = Literal::usize_unsuffixed(model.dof());
+    let mut consts = TokenStream::new();
+    if let Some(s) = &model.sub_model_of {
+        let full = &s.model;
+        let coords = s.coordinates.iter().map(|c| match c {
+            Some(i) => {
+                let i = Literal::usize_unsuffixed(*i);
+                quote! { Some(#i) }
+            }
+            None => quote! { None },
+        });
+        let motion = match s.base_motion {
+            crate::description::BaseMotion::Fixed => "fixed where the full model's zero pose puts it",
+            crate::description::BaseMotion::Planar => "carried by the virtual coordinates `base_x`, `base_z` (m, along `BASE_AXES[0]` and `[1]`) and `base_pitch` (rad, about `BASE_AXES[2]`), zero at the full model's zero pose",
+        };
+        let doc = format!(" The base is {motion}.");
+        consts.extend(quote! {
+            /// The full model this sub-model was derived from.
+            pub const FULL_MODEL: &str = #full;
+            /// For each coordinate, the full model's coordinate it is (same value, same
+            /// sign), or `None` for a virtual base coordinate.
+            ///
+            #[doc = #doc]
+            pub const FULL_COORDINATES: [Option<usize>; #n_lit] = [#(#coords),*];
+        });
+        if s.base_motion == crate::description::BaseMotion::Planar {
+            if let Some(axes) = crate::mechanics::planar_base_axes(model) {
+                let rows = axes.iter().map(|v| {
+                    let v = v.map(signed_lit);
+                    quote! { [#(#v),*] }
+                });
+                consts.extend(quote! {
+                    /// The virtual base's axes in the world: forward (`base_x`), up
+                    /// (`base_z`) and the plane normal (`base_pitch` turns about it).
+                    pub const BASE_AXES: [[f64; 3]; 3] = [#(#rows),*];
+                });
+            }
+        }
+    }
+    let (Some(h), Some(_)) = (&model.hydro, &model.sub_model_of) else {
+        return (TokenStream::new(), consts);
+    };
+    let lines: Vec<String> = h
+        .lines
+        .iter()
+        .map(|l| format!("{}: {}", model.links[l.link].name, l.name))
+        .collect();
+    let lines_lit = Literal::usize_unsuffixed(lines.len());
+    let normal = crate::mechanics::plane_normal_of(model).map(signed_lit);
+    let rho = Literal::f64_unsuffixed(h.water_density);
+    let nu = Literal::f64_unsuffixed(h.kinematic_viscosity);
+    consts.extend(quote! {
+        /// The drag lines, `link: segment`, in the order of `reynolds`.
+        pub const DRAG_LINES: [&str; #lines_lit] = [#(#lines),*];
+        /// Unit normal of the plane the chain moves in (world).
+        pub const PLANE_NORMAL: [f64; 3] = [#(#normal),*];
+        /// Water density ρ_w (kg/m³).
+        pub const WATER_DENSITY: f64 = #rho;
+        /// Kinematic viscosity ν_w of the water (m²/s).
+        pub const KINEMATIC_VISCOSITY: f64 = #nu;
+    });
+    let has = |id: FunctionId| d.function(&id).is_some();
+    if !(has(FunctionId::Buoyancy)
+        && has(FunctionId::Drag)
+        && has(FunctionId::DragPublished)
+        && has(FunctionId::Reynolds))
+    {
+        return (TokenStream::new(), consts);
+    }
+    let has_base_axes = model
+        .sub_model_of
+        .as_ref()
+        .is_some_and(|s| s.base_motion == crate::description::BaseMotion::Planar)
+        && crate::mechanics::planar_base_axes(model).is_some();
+    let base_axes = if has_base_axes {
+        quote! { Some(BASE_AXES) }
+    } else {
+        quote! { None }
+    };
+    let coordinates = if model.sub_model_of.is_some() {
+        quote! { &FULL_COORDINATES }
+    } else {
+        let all = (0..model.dof()).map(|i| {
+            let i = Literal::usize_unsuffixed(i);
+            quote! { Some(#i) }
+        });
+        quote! { &[#(#all),*] }
+    };
+    let impls = quote! {
+        impl<T: #runtime::Real> #runtime::Hydrodynamics<#n_lit> for Model<T> {
+            fn buoyancy(&self, q: &[T; #n_lit], beta_b: T) -> [T; #n_lit] { buoyancy(q, beta_b) }
+            fn drag(&self, q: &[T; #n_lit], qd: &[T; #n_lit], mode: #runtime::DragMode) -> [T; #n_lit] {
+                match mode {
+                    #runtime::DragMode::Exact => drag(q, qd),
+                    #runtime::DragMode::Published => drag_published(q, qd),
+                }
+            }
+            fn reynolds_max(&self, q: &[T; #n_lit], qd: &[T; #n_lit]) -> T {
+                reynolds(q, qd).iter().fold(T::zero(), |m, &r| m.max(r))
+            }
+            fn full_coordinates(&self) -> &'static [Option<usize>] { #coordinates }
+            fn base_axes(&self) -> Option<[[f64; 3]; 3]> { #base_axes }
+        }
+    };
+    (impls, consts)
 }
 
 /// `v` as a literal token, with its sign.

@@ -170,24 +170,21 @@ pub fn generate(model: &Model, options: &Options) -> Result<Generated, GenerateE
     let inputs = |args: &[Argument]| -> Vec<Input> {
         let mut inputs: Vec<Input> = args
             .iter()
-            .map(|a| {
+            .filter_map(|a| {
                 let (name, symbols) = match a {
                     Argument::Q => ("q", &derivation.q),
                     Argument::Qd => ("qd", &derivation.qd),
                     Argument::Qdd => ("qdd", &derivation.qdd),
                     Argument::Tau => ("tau", &derivation.tau),
+                    Argument::Immersion => {
+                        return derivation.immersion.map(|b| Input::scalar("beta_b", b));
+                    }
                 };
-                Input {
-                    name: name.into(),
-                    symbols: symbols.clone(),
-                }
+                Some(Input::array(name, symbols.clone()))
             })
             .collect();
         if !derivation.params.is_empty() {
-            inputs.push(Input {
-                name: "p".into(),
-                symbols: derivation.params.clone(),
-            });
+            inputs.push(Input::array("p", derivation.params.clone()));
         }
         inputs
     };
@@ -203,6 +200,31 @@ pub fn generate(model: &Model, options: &Options) -> Result<Generated, GenerateE
             outputs: f.outputs.clone(),
         });
     }
-    let code = file.render(&derivation.graph)?;
+    let mut code = file.render(&derivation.graph)?;
+    for spec in model.hydro.iter().flat_map(|h| &h.sub_models) {
+        let sub = model.sub_model(spec).map_err(|reason| {
+            GenerateError::Derivation(DerivationError::InvalidModel(format!(
+                "sub-model `{}`: {reason}",
+                spec.name
+            )))
+        })?;
+        let inner = generate(&sub, options)?.code;
+        let base = &model.links[spec.base].name;
+        let tip = &model.links[spec.tip].name;
+        code.push_str(&format!(
+            "\n/// Sub-model `{}` of `{}`: the chain from `{base}` to `{tip}`, re-rooted at `{base}`, with its buoyancy and drag.\npub mod {} {{\n",
+            spec.name, model.name, spec.name
+        ));
+        for line in inner.lines() {
+            if line.is_empty() {
+                code.push('\n');
+            } else {
+                code.push_str("    ");
+                code.push_str(line);
+                code.push('\n');
+            }
+        }
+        code.push_str("}\n");
+    }
     Ok(Generated { derivation, code })
 }

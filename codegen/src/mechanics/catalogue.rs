@@ -51,6 +51,14 @@ pub enum FunctionId {
     Linearisation,
     /// `cass_form`: Cass's `A`, `B`, `C`, `G`.
     CassForm,
+    /// `buoyancy`: the generalised force of buoyancy at immersion `beta_b` (N).
+    Buoyancy,
+    /// `drag`: the generalised force of the distributed quadratic drag (N).
+    Drag,
+    /// `drag_published`: Kong et al.'s printed drag recursion (N).
+    DragPublished,
+    /// `reynolds`: the Reynolds number of every drag line.
+    Reynolds,
 }
 
 impl FunctionId {
@@ -95,6 +103,10 @@ impl FunctionId {
             FunctionId::PotentialEnergy => "potential_energy",
             FunctionId::Linearisation => "linearisation",
             FunctionId::CassForm => "cass_form",
+            FunctionId::Buoyancy => "buoyancy",
+            FunctionId::Drag => "drag",
+            FunctionId::DragPublished => "drag_published",
+            FunctionId::Reynolds => "reynolds",
         })
     }
 
@@ -118,14 +130,19 @@ impl FunctionId {
             FunctionId::KineticEnergy | FunctionId::PotentialEnergy => QuantityKind::Energy,
             FunctionId::Linearisation => QuantityKind::Linearisation,
             FunctionId::CassForm => QuantityKind::CassForm,
+            FunctionId::Buoyancy => QuantityKind::Buoyancy,
+            FunctionId::Drag | FunctionId::DragPublished => QuantityKind::Drag,
+            FunctionId::Reynolds => QuantityKind::Reynolds,
         }
     }
 
     /// The state arguments, in order (the symbolic parameters `p` follow when the model
     /// has any).
     pub fn arguments(&self) -> &'static [Argument] {
-        use Argument::{Qd, Qdd, Tau, Q};
+        use Argument::{Immersion, Qd, Qdd, Tau, Q};
         match self {
+            FunctionId::Buoyancy => &[Q, Immersion],
+            FunctionId::Drag | FunctionId::DragPublished | FunctionId::Reynolds => &[Q, Qd],
             FunctionId::TotalMass | FunctionId::Linearisation => &[],
             FunctionId::Pose(_)
             | FunctionId::CentreOfMass
@@ -149,6 +166,11 @@ impl FunctionId {
     /// The outputs' names and shapes for a model with `n` degrees of freedom and `links`
     /// links.
     pub fn outputs(&self, n: usize, links: usize) -> Vec<(String, Shape)> {
+        self.outputs_with(n, links, 0)
+    }
+
+    /// [`FunctionId::outputs`] for a model with `lines` drag lines.
+    pub fn outputs_with(&self, n: usize, links: usize, lines: usize) -> Vec<(String, Shape)> {
         let pairs = n * n.saturating_sub(1) / 2;
         let one = |name: &str, shape| vec![(name.to_string(), shape)];
         match self {
@@ -177,6 +199,9 @@ impl FunctionId {
                 ("mass_matrix".into(), Shape::Matrix(n, n)),
                 ("gravity_jacobian".into(), Shape::Matrix(n, n)),
             ],
+            FunctionId::Buoyancy => one("buoyancy", Shape::Vector(n)),
+            FunctionId::Drag | FunctionId::DragPublished => one("drag", Shape::Vector(n)),
+            FunctionId::Reynolds => one("reynolds", Shape::Vector(lines)),
             FunctionId::CassForm => {
                 let mut out = vec![("cass_a".to_string(), Shape::Matrix(n, n))];
                 if pairs > 0 {
@@ -234,6 +259,20 @@ impl FunctionId {
                     "Linearisation of the unforced dynamics about q* = [{}], qd = 0: M(q*) and dg/dq(q*) ({n}×{n} each), so that M δqdd + (dg/dq) δq = δtau.",
                     pose.join(", ")
                 )
+            }
+            FunctionId::Buoyancy => {
+                let h = model.hydro.as_ref();
+                let ratio = h.map_or(0.0, |h| h.water_density / h.body_density);
+                format!(
+                    "Generalised force of buoyancy ({n}) at immersion `beta_b` (0: dry, 1: fully immersed): the buoyant forces ρ_w V g↑ (ρ_w = {} kg/m³) at the centres of buoyancy of the immersed segments, mapped by their Jacobians; for uniform density β_b (ρ_w/ρ_b) g(q) = β_b·{ratio:.5}·g(q), the part of the holding torque the water takes (Kong et al. 2010, eqs. 1–3; SEEDS E8) (N·m or N).",
+                    h.map_or(0.0, |h| h.water_density)
+                )
+            }
+            FunctionId::Drag => format!("Generalised force of quadratic cross-flow drag ({n}) distributed along each drag line: Q = ∫ −½ ρ_w C_d w(s) |u| u n · ∂p(s)/∂q ds with the sign of the normal velocity u kept on both sides of its zero crossing (Kong et al. 2010, eq. 5; SEEDS E2, E4). Never adds energy: qd · drag ≤ 0 (N·m or N)."),
+            FunctionId::DragPublished => format!("Drag ({n}) as Kong et al. (2010) print it (eqs. 10–11): per joint from the tip, −ρ_w C_d r P(v sin φ, ω, l) minus the next joint's term, P the squared integrand's moment. Kept to reproduce the paper's figures: it resists motion in one direction and assists it in the other (SEEDS E2, E4); use `drag` otherwise (N·m or N)."),
+            FunctionId::Reynolds => {
+                let lines = model.hydro.as_ref().map_or(0, |h| h.lines.len());
+                format!("Reynolds number of each of the {lines} drag lines, in the order of `DRAG_LINES`: the line's largest normal speed times its mean width over the kinematic viscosity (Kong et al. 2010, eq. 4; a diagnostic: the quadratic law is used throughout, SEEDS E21).")
             }
             FunctionId::CassForm => format!(
                 "The seed's form `A(q) qdd + B(q) [qd qd] + C(q) [qd²] − G(q) = T` (Cass 2008, §4.3): A = M; B ({n}×{}) multiplies the products qd_j qd_k for j < k in lexicographic order; C ({n}×{n}) multiplies qd_j²; G = −g is the generalised gravity force. `B [qd qd] + C [qd²] = C(q, qd) qd`.",
@@ -417,6 +456,32 @@ impl Tracer<'_> {
             QuantityKind::CassForm => {
                 let outputs = self.cass_form()?;
                 out.push(self.function(FunctionId::CassForm, outputs));
+            }
+            QuantityKind::Buoyancy => {
+                let Some(beta) = self.immersion else {
+                    return Err(DerivationError::InvalidModel(
+                        "buoyancy needs a model with hydrodynamics".into(),
+                    ));
+                };
+                let b = self.buoyancy(beta);
+                out.push(
+                    self.function(FunctionId::Buoyancy, vec![Quantity::vector("buoyancy", b)]),
+                );
+            }
+            QuantityKind::Drag => {
+                let exact = self.drag();
+                out.push(self.function(FunctionId::Drag, vec![Quantity::vector("drag", exact)]));
+                let published = self.drag_published();
+                out.push(self.function(
+                    FunctionId::DragPublished,
+                    vec![Quantity::vector("drag", published)],
+                ));
+            }
+            QuantityKind::Reynolds => {
+                let re = self.reynolds();
+                out.push(
+                    self.function(FunctionId::Reynolds, vec![Quantity::vector("reynolds", re)]),
+                );
             }
         }
         self.check_size(kind.name())

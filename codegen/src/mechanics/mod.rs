@@ -21,6 +21,7 @@ mod aba;
 mod catalogue;
 mod crba;
 mod energy;
+mod hydro;
 mod kinematics;
 mod ldlt;
 mod linearisation;
@@ -29,6 +30,7 @@ pub(crate) mod spatial;
 mod tracer;
 
 pub use catalogue::FunctionId;
+pub use hydro::{drag_integrals, planar_base_axes, plane_normal as plane_normal_of};
 
 use crate::description::{Model, QuantityKind};
 use crate::symbolic::{Graph, Id, Quantity, SymbolicError};
@@ -50,6 +52,8 @@ pub enum Argument {
     Qdd,
     /// Joint torques `tau`.
     Tau,
+    /// The immersion `β_b` (a scalar, `0 ≤ β_b ≤ 1`) of the buoyancy.
+    Immersion,
 }
 
 /// One function to generate: its outputs and the arguments it takes.
@@ -98,6 +102,8 @@ pub struct Derivation {
     pub tau: Vec<Id>,
     /// Symbolic parameters, in the model's order; empty when all are folded.
     pub params: Vec<Id>,
+    /// The immersion symbol `beta_b` of models with hydrodynamics.
+    pub immersion: Option<Id>,
     /// Functions to emit, in a fixed order.
     pub functions: Vec<DerivedFunction>,
 }
@@ -252,6 +258,7 @@ impl Derivation {
             qdd: t.qdd,
             tau: t.tau,
             params: t.params,
+            immersion: t.immersion,
             functions,
         })
     }

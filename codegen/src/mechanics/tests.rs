@@ -40,6 +40,8 @@ pub(crate) fn pendulum() -> Model {
         symbolic: vec![],
         patient: None,
         lqr: None,
+        hydro: None,
+        sub_model_of: None,
     }
 }
 
@@ -181,6 +183,8 @@ pub(crate) fn chain(n: usize, axes: &[[f64; 3]]) -> Model {
         symbolic: vec![],
         patient: None,
         lqr: None,
+        hydro: None,
+        sub_model_of: None,
     }
 }
 
@@ -256,4 +260,47 @@ fn broken_hand_built_models_are_errors_not_panics() {
         Ok(d) => assert!(d.graph.len() <= small, "the estimate bounds the graph"),
         Err(e) => panic!("within its estimate: {e}"),
     }
+}
+
+/// SEEDS E2's check values for the sign-preserving drag integrals, oddness, and
+/// agreement with the squared form where the flow keeps its sign.
+#[test]
+fn drag_integrals_keep_the_sign_of_the_flow() {
+    use super::drag_integrals;
+    let m = |a, b| drag_integrals(a, b, 0.4)[1];
+    assert!((m(0.5, -2.0) - -3.2917e-4).abs() < 5e-8, "{}", m(0.5, -2.0));
+    assert!(
+        (m(-0.5, -2.0) - -8.8267e-2).abs() < 5e-6,
+        "{}",
+        m(-0.5, -2.0)
+    );
+    let published = |a: f64, b: f64, l: f64| {
+        l * l * (a * a / 2.0 + 2.0 * l * a * b / 3.0 + l * l * b * b / 4.0)
+    };
+    assert!((published(0.5, -2.0, 0.4) - 2.9333e-3).abs() < 5e-8);
+    for (a, b) in [
+        (0.3, 1.1),
+        (-0.7, 0.4),
+        (1.5, -0.2),
+        (0.0, 2.0),
+        (-0.1, -0.05),
+    ] {
+        let [f, m1, n] = drag_integrals(a, b, 0.4);
+        let [gf, gm, gn] = drag_integrals(-a, -b, 0.4);
+        assert_eq!((f, m1, n), (-gf, -gm, -gn), "odd in (a, b)");
+        if a * (a + 0.4 * b) >= 0.0 {
+            let s = (a + (a + 0.4 * b)).signum();
+            assert!(
+                (m1 - s * published(a, b, 0.4)).abs() < 1e-15,
+                "±P where u keeps its sign"
+            );
+        }
+    }
+    // Continuous through the crossing at an end of the line.
+    let left = drag_integrals(0.8 + 1e-9, -2.0, 0.4);
+    let right = drag_integrals(0.8 - 1e-9, -2.0, 0.4);
+    for k in 0..3 {
+        assert!((left[k] - right[k]).abs() < 1e-8, "{k}: {left:?} {right:?}");
+    }
+    assert_eq!(drag_integrals(0.0, 0.0, 0.4), [0.0; 3]);
 }

@@ -43,6 +43,8 @@ pub(super) struct Tracer<'m> {
     pub qdd: Vec<Id>,
     pub tau: Vec<Id>,
     pub params: Vec<Id>,
+    /// `beta_b`, declared for models with hydrodynamics.
+    pub immersion: Option<Id>,
     pub inertia: Vec<LinkInertia>,
     pub poses: Vec<LinkPose>,
     /// Graph size above which tracing stops with [`DerivationError::TooLarge`].
@@ -104,6 +106,10 @@ impl<'m> Tracer<'m> {
                 }
             }
         }
+        let immersion = match model.hydro {
+            Some(_) => Some(g.symbol("beta_b", SymbolKind::Input)?),
+            None => None,
+        };
         let mut t = Tracer {
             model,
             g,
@@ -112,6 +118,7 @@ impl<'m> Tracer<'m> {
             qdd,
             tau,
             params,
+            immersion,
             inertia,
             poses: Vec::new(),
             node_limit,

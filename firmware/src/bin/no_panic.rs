@@ -1,5 +1,5 @@
-//! Link-time proof that the balance controller's control period has no panic path on
-//! the Cortex-M4F: the image's panic handler calls a function that does not exist, so
+//! Link-time proof that the balance controller's control period and the aquatic
+//! emulator's tick for both legs have no panic path on the Cortex-M4F: the image's panic handler calls a function that does not exist, so
 //! the link fails if, after optimisation, anything in the loop can still panic
 //! (a bounds check, an overflow check, an `unwrap`, an assertion inside nalgebra).
 //!
@@ -13,9 +13,11 @@ mod image {
     use core::ptr::{addr_of, addr_of_mut, read_volatile, write_volatile};
 
     use exodyn_examples::{
-        balance_controller_f32, exodyn_balance_step_arrays_f32, exodyn_balance_step_f32,
-        exodyn_law_arrays_f32, exodyn_law_nalgebra_f32, forward_dynamics_f32,
+        aquatic_emulator, balance_controller_f32, exodyn_aquatic_tick_f32,
+        exodyn_balance_step_arrays_f32, exodyn_balance_step_f32, exodyn_law_arrays_f32,
+        exodyn_law_nalgebra_f32, forward_dynamics_f32,
     };
+    use exodyn_runtime::aquatic::AquaticInput;
     use exodyn_runtime::linalg::{from_rows, Vector};
 
     // Measurements and commands as memory a driver would fill and read; volatile
@@ -27,12 +29,17 @@ mod image {
     static mut ACCELERATIONS: [f32; 5] = [0.0; 5];
     static mut PLAIN: [f32; 5] = [0.0; 5];
     static mut PRODUCTS: [[f32; 5]; 2] = [[0.0; 5]; 2];
+    // The aquatic loop's sensors (angles, rates, contact per leg) and motor commands.
+    static mut LEGS: [[f32; 7]; 2] = [[0.0; 7]; 2];
+    static mut COMMANDS: [[f32; 3]; 2] = [[0.0; 3]; 2];
 
     /// The control loop: one controller step per period, the same law on plain arrays,
-    /// and the plant's forward dynamics as an on-target simulator would call it.
+    /// the plant's forward dynamics as an on-target simulator would call it, and one
+    /// aquatic-emulator tick for both legs.
     #[no_mangle]
     pub extern "C" fn _start() -> ! {
         let mut controller = balance_controller_f32(13.0);
+        let mut aquatic = aquatic_emulator::<f32>().ok();
         loop {
             // SAFETY: single-threaded image; the statics are only accessed here.
             let (q, qd) = unsafe {
@@ -55,6 +62,24 @@ mod image {
                 &Vector::from(qd),
             );
             let by_arrays = exodyn_law_arrays_f32(&gains, &gains, &q, &qd);
+            // SAFETY: as above.
+            let legs = unsafe { read_volatile(addr_of!(LEGS)) };
+            let sensors = |l: &[f32; 7]| exodyn_runtime::aquatic::LegSensors {
+                angle: [l[0], l[1], l[2]],
+                rate: [l[3], l[4], l[5]],
+                contact: l[6],
+            };
+            let input = AquaticInput {
+                left: sensors(&legs[0]),
+                right: sensors(&legs[1]),
+            };
+            let commands = match aquatic.as_mut() {
+                Some(e) => {
+                    let out = exodyn_aquatic_tick_f32(e, &input);
+                    [out.left.command, out.right.command]
+                }
+                None => [[0.0; 3]; 2],
+            };
             #[cfg(feature = "reachable-panic")]
             let qdd = [qdd[status as usize]; 5];
             // SAFETY: as above.
@@ -64,6 +89,7 @@ mod image {
                 write_volatile(addr_of_mut!(ACCELERATIONS), qdd);
                 write_volatile(addr_of_mut!(PLAIN), plain);
                 write_volatile(addr_of_mut!(PRODUCTS), [by_nalgebra.into(), by_arrays]);
+                write_volatile(addr_of_mut!(COMMANDS), commands);
             }
         }
     }

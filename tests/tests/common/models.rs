@@ -50,6 +50,8 @@ pub fn model(name: &str, gravity: [f64; 3], links: Vec<Link>, frames: Vec<Frame>
         symbolic: Vec::new(),
         patient: None,
         lqr: None,
+        hydro: None,
+        sub_model_of: None,
     }
 }
 

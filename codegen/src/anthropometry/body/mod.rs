@@ -104,6 +104,8 @@
 use std::collections::BTreeMap;
 
 mod estimate;
+mod flow;
+pub use flow::FlowLine;
 mod segments;
 
 use super::inertia::MassDistribution;

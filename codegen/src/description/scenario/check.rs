@@ -192,9 +192,12 @@ impl ScenarioChecker<'_> {
             "output rate",
             "Hz",
         );
-        let kind = match (f.kind.as_str(), &f.balance) {
-            ("balance", Some(b)) => self.balance(b).map(ScenarioKind::Balance),
-            ("balance", None) => {
+        let kind = match (f.kind.as_str(), &f.balance, &f.aquatic) {
+            ("balance", Some(b), None) => self.balance(b).map(ScenarioKind::Balance),
+            ("aquatic", None, Some(a)) => self
+                .aquatic(a, duration.unwrap_or(0.0))
+                .map(ScenarioKind::Aquatic),
+            ("balance", None, _) => {
                 self.error(
                     "kind",
                     "a balance scenario needs a `balance:` section",
@@ -202,14 +205,30 @@ impl ScenarioChecker<'_> {
                 );
                 None
             }
-            (other, _) => {
+            ("aquatic", _, None) => {
+                self.error(
+                    "kind",
+                    "an aquatic scenario needs an `aquatic:` section",
+                    "expected `aquatic:` with the motion, immersion and drag laws",
+                );
+                None
+            }
+            ("balance", _, Some(_)) | ("aquatic", Some(_), _) => {
+                self.error(
+                    "kind",
+                    format!("a {} scenario has one section", f.kind),
+                    format!("expected only the `{}:` section", f.kind),
+                );
+                None
+            }
+            (other, _, _) => {
                 self.error(
                     "kind",
                     format!(
                         "unknown scenario kind `{}`",
                         crate::text::bounded(other, 40)
                     ),
-                    "expected `balance`",
+                    "expected `balance` or `aquatic`",
                 );
                 None
             }
@@ -219,16 +238,29 @@ impl ScenarioChecker<'_> {
         {
             self.size(b, d, c * s, o);
         }
+        if let (Some(ScenarioKind::Aquatic(a)), Some(d), Some(c), Some(o)) =
+            (&kind, duration, control_rate, output_rate)
+        {
+            let runs = a.drag.len() as f64;
+            if runs * d * c > MAX_PLANT_STEPS || runs * d * o > MAX_SAMPLES {
+                self.error_at_key("duration", "the scenario asks for too much simulation", format!("expected at most {MAX_PLANT_STEPS:.0e} ticks and {MAX_SAMPLES:.0e} samples over its runs"));
+            }
+        }
+        let allowed: &[&str] = if f.kind == "aquatic" {
+            &super::AQUATIC_FIGURE_KINDS
+        } else {
+            &FIGURE_KINDS
+        };
         let mut figures = BTreeMap::new();
         for (k, v) in f.figures.iter().flatten() {
-            if FIGURE_KINDS.contains(&k.as_str()) {
+            if allowed.contains(&k.as_str()) {
                 figures.insert(k.clone(), crate::text::bounded(v, 120));
             } else {
                 let d = (self.at)(
                     &format!("figures.{k}"),
                     format!("unknown figure `{}`", crate::text::bounded(k, 40)),
                 )
-                .with_label(format!("expected one of {}", FIGURE_KINDS.join(", ")));
+                .with_label(format!("expected one of {}", allowed.join(", ")));
                 self.diags.push(d);
             }
         }

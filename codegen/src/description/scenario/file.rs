@@ -21,6 +21,7 @@ pub(super) struct ScenarioFile {
     pub(super) output_rate: Option<f64>,
     pub(super) figures: Option<BTreeMap<String, String>>,
     pub(super) balance: Option<BalanceDesc>,
+    pub(super) aquatic: Option<super::aquatic::AquaticDesc>,
 }
 
 #[derive(Debug, Deserialize)]

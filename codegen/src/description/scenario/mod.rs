@@ -43,6 +43,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+mod aquatic;
 mod check;
 mod file;
 mod push;
@@ -51,6 +52,9 @@ mod sweep;
 use super::diagnostic::{Diagnostic, Diagnostics};
 use super::locate::{LineIndex, Locations};
 use super::Loaded;
+pub use aquatic::{
+    ActuatorSpec, Aquatic, DragLaw, Motion, PelvisSpec, AQUATIC_FIGURE_KINDS, AQUATIC_SUB_MODELS,
+};
 use check::ScenarioChecker;
 use file::ScenarioFile;
 
@@ -105,6 +109,8 @@ pub const FIGURE_KINDS: [&str; 7] = [
 pub enum ScenarioKind {
     /// Balance-training control (Cass 2008).
     Balance(Balance),
+    /// Aquatic-therapy emulation (Kong et al. 2010).
+    Aquatic(Aquatic),
 }
 
 /// A balance-control experiment.

@@ -9,6 +9,7 @@
 //! ([`crate::description`]).
 
 mod control;
+mod hydro;
 mod links;
 mod outputs;
 mod segments;
@@ -88,6 +89,35 @@ pub(crate) struct PatientContext<'a> {
     pub given: bool,
 }
 
+/// A buoyant part of a link's segments, in the declared link frame.
+#[derive(Clone, Debug)]
+pub(crate) struct PartBody {
+    link: String,
+    name: String,
+    mass: f64,
+    /// The solid's volume, where a solid was used.
+    volume: Option<f64>,
+    centre: [f64; 3],
+}
+
+/// A flow line of a link's segments, in the declared link frame.
+#[derive(Clone, Debug)]
+pub(crate) struct PartLine {
+    link: String,
+    name: String,
+    start: [f64; 3],
+    direction: [f64; 3],
+    length: f64,
+    width: [f64; 2],
+}
+
+/// What of the links' segments can meet water (used by `hydrodynamics:`).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct HydroParts {
+    bodies: Vec<PartBody>,
+    lines: Vec<PartLine>,
+}
+
 struct Checker<'a> {
     file: &'a str,
     text: &'a str,
@@ -99,6 +129,7 @@ struct Checker<'a> {
     patient_missing_reported: bool,
     default_method: Method,
     uses: Vec<SegmentUse>,
+    hydro_parts: HydroParts,
 }
 
 /// Checks `m` (read from `text`, labelled `file`); returns the model when there is no
@@ -120,6 +151,7 @@ pub(crate) fn build(
         patient_missing_reported: false,
         default_method: Method::Hanavan,
         uses: Vec::new(),
+        hydro_parts: HydroParts::default(),
     };
     let model = c.model(m);
     let mut diags = c.diags;
@@ -310,8 +342,15 @@ impl<'a> Checker<'a> {
             links,
             dh_frames,
             file_to_model,
-            ..
+            distal,
         } = built?;
+        let mut distal_by_model = vec![None; links.len()];
+        for (f, &k) in file_to_model.iter().enumerate() {
+            if let Some(slot) = distal_by_model.get_mut(k) {
+                *slot = distal.get(f).copied().flatten();
+            }
+        }
+        let hydro = self.hydrodynamics(m, &links, &distal_by_model);
         // A moving joint must carry mass, or M is singular and forward dynamics divides
         // by zero.
         let mut subtree_mass: Vec<f64> = links.iter().map(|l| l.inertial.mass).collect();
@@ -346,7 +385,7 @@ impl<'a> Checker<'a> {
         if !name_ok {
             return None;
         }
-        Some(Model {
+        let model = Model {
             name: m.name.clone(),
             source: self.file.to_string(),
             source_text: self.text.to_string(),
@@ -359,6 +398,24 @@ impl<'a> Checker<'a> {
             symbolic: symbolic?,
             patient: None,
             lqr: lqr?,
-        })
+            hydro: hydro?,
+            sub_model_of: None,
+        };
+        // Every sub-model must derive (a path of the tree, a planar chain).
+        let mut sub_ok = true;
+        for spec in model.hydro.iter().flat_map(|h| &h.sub_models) {
+            if let Err(reason) = model.sub_model(spec) {
+                let d = self
+                    .at_key(
+                        &format!("hydrodynamics.sub_models.{}", spec.name),
+                        format!("sub-model `{}` cannot be derived", spec.name),
+                    )
+                    .with_label(reason)
+                    .with_help("a sub-model is the chain of links from `base` to `tip`; with hydrodynamics its joints must turn about one axis (a planar chain)");
+                self.push(d);
+                sub_ok = false;
+            }
+        }
+        sub_ok.then_some(model)
     }
 }

@@ -4,7 +4,9 @@
 
 use super::super::schema::{ModelFile, SegmentUseDesc};
 use super::values::fmt_number;
-use super::{Checker, SegmentUse, Side, DEFINITE_TOLERANCE, TRIANGLE_TOLERANCE};
+use super::{
+    Checker, PartBody, PartLine, SegmentUse, Side, DEFINITE_TOLERANCE, TRIANGLE_TOLERANCE,
+};
 use crate::anthropometry::{
     principal_moments, Body, MassDistribution, Method, Segment, TableChoice,
 };
@@ -206,13 +208,43 @@ impl<'a> Checker<'a> {
         } else {
             &[0.0]
         };
-        let placed: Vec<MassDistribution> = offsets
-            .iter()
-            .map(|f| {
-                let origin = [0, 1, 2].map(|i| proximal[i] + f * separation * lateral[i]);
-                result.distribution.moved(&rotation, origin)
-            })
-            .collect();
+        let rotate =
+            |v: [f64; 3]| [0, 1, 2].map(|i| (0..3).map(|k| rotation[i][k] * v[k]).sum::<f64>());
+        let lines = body.flow_lines(segment);
+        let mut placed = Vec::with_capacity(offsets.len());
+        for f in offsets {
+            let origin = [0, 1, 2].map(|i| proximal[i] + f * separation * lateral[i]);
+            let part = result.distribution.moved(&rotation, origin);
+            let label = match side {
+                Side::Midline => segment.as_str().to_string(),
+                Side::Both if *f < 0.0 => format!("{} (right)", segment.as_str()),
+                Side::Both => format!("{} (left)", segment.as_str()),
+                s => format!("{} ({})", segment.as_str(), s.as_str()),
+            };
+            self.hydro_parts.bodies.push(PartBody {
+                link: link.to_string(),
+                name: label.clone(),
+                mass: part.mass,
+                volume: result.volume,
+                centre: part.com,
+            });
+            for line in &lines {
+                let start = rotate(line.start);
+                self.hydro_parts.lines.push(PartLine {
+                    link: link.to_string(),
+                    name: if line.segment == segment {
+                        label.clone()
+                    } else {
+                        format!("{label}: {}", line.segment.as_str())
+                    },
+                    start: [0, 1, 2].map(|i| start[i] + origin[i]),
+                    direction: rotate(line.direction),
+                    length: line.length,
+                    width: line.width,
+                });
+            }
+            placed.push(part);
+        }
         self.uses.push(SegmentUse {
             link: link.to_string(),
             side,

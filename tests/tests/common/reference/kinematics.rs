@@ -140,6 +140,19 @@ impl Reference<'_> {
         columns
     }
 
+    /// Linear and angular velocity Jacobian columns (N each, world) of the world point
+    /// `point` carried by link `link`.
+    pub fn point_jacobian(&self, q: &[f64], link: usize, point: V3) -> (Vec<V3>, Vec<V3>) {
+        let n = self.dof();
+        let world = self.world_links(q);
+        let (mut lin, mut ang) = (vec![ZERO3; n], vec![ZERO3; n]);
+        for (dof, angular, linear) in self.point_jacobian_columns(&world, link, point) {
+            lin[dof] = linear;
+            ang[dof] = angular;
+        }
+        (lin, ang)
+    }
+
     /// 6×N geometric Jacobian of a link or named frame (angular rows first, world
     /// coordinates, linear rows for the frame origin).
     pub fn geometric_jacobian(&self, q: &[f64], name: &str) -> Option<DMatrix<f64>> {
