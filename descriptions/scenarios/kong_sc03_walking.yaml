@@ -1,7 +1,7 @@
 # Kong et al. (2010), Fig. 11 (SEEDS SC3): walking, β_b = 0.3, both sub-models blended by
 # the right foot's stance and swing likelihoods, actuators compensated. Synthetic gait
-# (ours): standing in double support for 1 s, four cycles of 2 s (a slow walk, as in a
-# pool and in SUBAR's walker), standing. Expected: smooth likelihoods;
+# (ours): standing in double support for 1 s, 8 s of walking at 2 s per cycle (a slow
+# walk, as in a pool and in SUBAR's walker; easing in and out, 3.5 cycles), standing. Expected: smooth likelihoods;
 # the knee's buoyant torque larger in stance than in swing and extending in stance; the
 # drag opposing the motion and growing with speed; the published drag law (E2) adding
 # energy where the normal velocity is negative, the exact one never.

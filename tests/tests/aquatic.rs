@@ -284,6 +284,15 @@ fn faults_give_zero_commands_and_settings_change_at_run_time() {
     e.settings_mut().command_limit = [0.5; 3];
     let out = e.step(&good);
     assert!(out.saturated && out.left.command.iter().all(|u| u.abs() <= 0.5));
+    // Settings that cannot work are a fault, not a silent pass-through.
+    e.settings_mut().command_limit = [f64::NAN, 1.0, 1.0];
+    assert_eq!(e.step(&good).fault, Some(AquaticFault::InvalidSettings));
+    e.settings_mut().command_limit = [-5.0, 1.0, 1.0];
+    assert_eq!(e.step(&good).fault, Some(AquaticFault::InvalidSettings));
+    e.settings_mut().command_limit = [0.5; 3];
+    e.settings_mut().period = 0.0;
+    assert_eq!(e.step(&good).fault, Some(AquaticFault::InvalidSettings));
+    e.settings_mut().period = 1e-3;
     // The pelvis source: upright leaves the pelvis at rest.
     e.settings_mut().pelvis = PelvisSource::Upright;
     assert_eq!(e.step(&good).pelvis, Pelvis::default());

@@ -59,6 +59,9 @@ pub enum AquaticFault {
     },
     /// The torques came out non-finite (a model evaluated outside its domain).
     NonFiniteOutput,
+    /// A setting is not usable: a command limit or sensor bound not finite, a negative
+    /// command limit, a period not above zero, a negative filter time constant.
+    InvalidSettings,
 }
 
 /// The ranges beyond which a sensor is taken to be faulty.
@@ -248,9 +251,25 @@ impl<T: Real, L: LegModels<Real = T>, R: LegModels<Real = T>> AquaticEmulator<L,
         self.settings.drag = mode;
     }
 
-    /// The first sensor fault of `input`, if any.
+    /// The first fault of the settings or of `input`, if any.
     fn check(&self, input: &AquaticInput<T>) -> Option<AquaticFault> {
-        let lim = &self.settings.limits;
+        let s = &self.settings;
+        let lim = &s.limits;
+        let settings_ok = s
+            .command_limit
+            .iter()
+            .all(|l| l.is_finite() && *l >= T::zero())
+            && s.period.is_finite()
+            && s.period > T::zero()
+            && s.derivative_time_constant.is_finite()
+            && s.derivative_time_constant >= T::zero()
+            && s.immersion.is_finite()
+            && lim.rate.is_finite()
+            && lim.contact.iter().all(|v| v.is_finite())
+            && lim.angle.iter().flatten().all(|v| v.is_finite());
+        if !settings_ok {
+            return Some(AquaticFault::InvalidSettings);
+        }
         for (side, s) in [(Side::Left, &input.left), (Side::Right, &input.right)] {
             let finite = s.contact.is_finite()
                 && s.angle.iter().all(|v| v.is_finite())

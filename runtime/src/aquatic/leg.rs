@@ -123,6 +123,11 @@ impl fmt::Display for LegError {
 }
 
 /// A leg made of generated swing and stance sub-models (`NW` and `NS` coordinates).
+///
+/// The stance chain's pelvis frame (its tip) and the swing sub-model's base must move
+/// alike in the plane: their origins may differ only along the plane's normal (kong7's
+/// hip joints lie beside the HAT's origin), so that the pelvis frame's in-plane motion is
+/// the swing base's.
 #[derive(Clone, Debug)]
 pub struct Leg<W, S, const NW: usize, const NS: usize> {
     swing: W,
@@ -134,6 +139,10 @@ pub struct Leg<W, S, const NW: usize, const NS: usize> {
     pelvis_jacobian: usize,
     axes: [[f64; 3]; 3],
     pelvis_zero: [f64; 3],
+    /// The base's forward axis in the pelvis frame at the zero pose (`R₀ᵀ f`).
+    forward_in_pelvis: [f64; 3],
+    /// `normal × forward`: the direction a pitch turns the forward axis towards.
+    turned_towards: [f64; 3],
 }
 
 /// `a[i] = v`, nothing out of range (indices are checked when a [`Leg`] is built; this
@@ -217,6 +226,14 @@ where
         let zero = stance
             .frame_pose(pelvis_pose, &[W::Real::zero(); NS])
             .ok_or(LegError::PelvisFrame)?;
+        let [forward, _, normal] = axes;
+        let forward_in_pelvis: [f64; 3] =
+            core::array::from_fn(|c| (0..3).map(|r| zero[r][c].to_f64() * forward[r]).sum());
+        let turned_towards = [
+            normal[1] * forward[2] - normal[2] * forward[1],
+            normal[2] * forward[0] - normal[0] * forward[2],
+            normal[0] * forward[1] - normal[1] * forward[0],
+        ];
         Ok(Self {
             swing,
             stance,
@@ -231,6 +248,8 @@ where
                 zero[1][3].to_f64(),
                 zero[2][3].to_f64(),
             ],
+            forward_in_pelvis,
+            turned_towards,
         })
     }
 
@@ -290,11 +309,13 @@ where
             return Pelvis::default();
         };
         let [forward, up, normal] = self.axes;
-        // The base's forward axis as the pelvis carries it.
+        // The base's forward axis as the pelvis carries it, `R R₀ᵀ f`; a pitch θ about
+        // the normal turns it to `f cos θ + (n × f) sin θ`.
+        let f0 = self.forward_in_pelvis;
         let turned: [W::Real; 3] = core::array::from_fn(|r| {
-            pose[r][0] * W::Real::lit(forward[0])
-                + pose[r][1] * W::Real::lit(forward[1])
-                + pose[r][2] * W::Real::lit(forward[2])
+            pose[r][0] * W::Real::lit(f0[0])
+                + pose[r][1] * W::Real::lit(f0[1])
+                + pose[r][2] * W::Real::lit(f0[2])
         });
         let offset: [W::Real; 3] =
             core::array::from_fn(|r| pose[r][3] - W::Real::lit(self.pelvis_zero[r]));
@@ -303,7 +324,7 @@ where
         let v = [row(3), row(4), row(5)];
         Pelvis {
             position: [dot(&offset, &forward), dot(&offset, &up)],
-            pitch: dot(&turned, &up).atan2(dot(&turned, &forward)),
+            pitch: dot(&turned, &self.turned_towards).atan2(dot(&turned, &forward)),
             velocity: [dot(&v, &forward), dot(&v, &up)],
             pitch_rate: dot(&omega, &normal),
         }

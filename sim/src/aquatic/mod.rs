@@ -67,7 +67,7 @@ pub struct Findings {
     /// Ticks answered with a fault.
     pub faults: usize,
     /// Largest change of the desired torque between ticks, per joint over both legs
-    /// (N·m), and the largest torque itself.
+    /// (N·m).
     pub largest_jump: [f64; 3],
     /// Largest |desired torque| per joint (N·m).
     pub largest_torque: [f64; 3],
@@ -110,8 +110,8 @@ pub struct Findings {
     /// The largest stance contribution `|f_st T_st|` to a joint of the shown leg in
     /// swing (N·m): the residue of a weight that never vanishes.
     pub swing_leak: f64,
-    /// Knee moving into flexion (sitting down, > 0.05 rad/s) under a non-zero assist:
-    /// ticks, and the share with |a u| < |T|.
+    /// Knee moving into flexion (sitting down, > 0.05 rad/s) under an extension assist
+    /// (T < −0.1 N·m): ticks, and the share with |a u| < |T|.
     pub flexing_ticks: usize,
     /// See `flexing_ticks`.
     pub flexing_smaller: f64,
@@ -325,7 +325,8 @@ where
                         .iter()
                         .fold(f.swing_leak, |m, t| m.max((o.phase.stance * t).abs()));
                 }
-                if a.actuator.is_some() && o.torque[1].abs() > 0.1 {
+                // Under an extension assist (Fig. 10's sitting down and standing up).
+                if a.actuator.is_some() && o.torque[1] < -0.1 {
                     if m.rate[1] > 0.05 {
                         f.flexing_ticks += 1;
                         flex_smaller += usize::from(applied[1].abs() < o.torque[1].abs());
@@ -429,7 +430,8 @@ fn stick<F: Kinematics<N, Real = f64>, const N: usize>(
         }
     }
     let (s, c) = pelvis.pitch.sin_cos();
-    // Pitch θ about −y (BASE_AXES[2]): x' = c x − s z, z' = s x + c z.
+    // Pitch θ about −y (kong7's BASE_AXES[2]; the stick figure is drawn in x–z):
+    // x' = c x − s z, z' = s x + c z.
     let place = |p: [f64; 3]| {
         (
             c * p[0] - s * p[2] + pelvis.position[0],

@@ -221,7 +221,8 @@ mod tests {
         assert_eq!(a, b);
         assert!(a[0].rate.iter().chain(&a[1].rate).all(|r| r.abs() < 1e-9));
         assert!(a[0].contact() > 50.0 && a[1].contact() > 50.0);
-        // 4.5 cycles walked: the walk ends half a cycle on, the feet swapped.
+        // 3.5 cycles walked (4 × 1.2 s, eased): the walk ends half a cycle on, the feet
+        // swapped.
         let [l, r] = sample(&m, 700.0, 6.5);
         let [l0, r0] = sample(&m, 700.0, 0.5);
         for j in 0..3 {

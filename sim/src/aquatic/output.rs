@@ -283,7 +283,7 @@ pub fn markdown(scenario: &Scenario, a: &Aquatic, runs: &[AquaticRun]) -> String
     if a.actuator.is_some() {
         row(
             "largest |delivered − desired| torque (N·m)".into(),
-            "(eq. 24 compensates exactly)",
+            "eq. 24 exact; ours lags by the filtered acceleration",
             &|r| format!("{:.3}", r.findings.largest_delivery_error),
         );
     }

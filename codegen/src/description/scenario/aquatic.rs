@@ -106,7 +106,9 @@ pub enum Motion {
         /// Start and end of the sitting down (s).
         sit: [f64; 2],
     },
-    /// Standing, then `cycles` gait cycles of `cycle` s from `start`, then standing.
+    /// Standing, then walking from `start` for `cycles × cycle` s, the cycle rate easing
+    /// in and out over half a cycle each (so `cycles − ½` cycles are walked), then
+    /// standing.
     Walking {
         /// Onset (s).
         start: f64,
