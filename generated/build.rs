@@ -1,6 +1,7 @@
 //! Runs the exodyn generator over every shipped description at build time: one module
 //! per model of `descriptions/models/` and `descriptions/reference/` (each model for the
-//! patient its file names), written to `OUT_DIR` together with `models.rs`, which
+//! patient its file names) and per state-space system of `descriptions/systems/`, written
+//! to `OUT_DIR` together with `models.rs`, which
 //! `src/lib.rs` includes.
 
 fn main() {
@@ -8,6 +9,7 @@ fn main() {
     let result = exodyn_codegen::Builder::new()
         .descriptions_in("../descriptions/models")
         .descriptions_in("../descriptions/reference")
+        .systems_in("../descriptions/systems")
         .source_root("..")
         .generate();
     if let Err(e) = result {

@@ -4,20 +4,23 @@
 //! ([`exodyn_balance_step_f32`], one call per control period), and the plain-array
 //! baselines the runtime's nalgebra API is measured against; and Kong's aquatic-therapy
 //! emulator for both legs on the generated sub-models of `kong7`
-//! ([`exodyn_aquatic_tick_f32`], one call per 1 ms tick). CI builds this crate for
+//! ([`exodyn_aquatic_tick_f32`], one call per 1 ms tick); and Kamnik's PDRAMA extended
+//! Kalman filter on the generated `pdrama` system ([`exodyn_pdrama_step_f32`], one call
+//! per 0.5 ms). CI builds this crate for
 //! `thumbv7em-none-eabihf`, which proves the generated code and the controller compile,
 //! monomorphised, without `std` and without a heap; `firmware/` links them into an image
 //! with no reachable panic.
 #![no_std]
 #![deny(missing_docs)]
 
-use exodyn_generated::{cass5, cass5_fixed, kong7};
+use exodyn_generated::{cass5, cass5_fixed, kong7, pdrama};
 use exodyn_runtime::aquatic::{
     AquaticEmulator, AquaticInput, AquaticOutput, AquaticSettings, Leg, LegError,
 };
 use exodyn_runtime::control::{
     BalanceController, BalanceGains, BalanceInput, BalanceOutput, Saturation, SaturationScope,
 };
+use exodyn_runtime::estimate::Ekf;
 use exodyn_runtime::linalg::{Matrix, Vector};
 use exodyn_runtime::{CentreOfMass, LqrDesign, Real, RigidBodyDynamics};
 
@@ -200,6 +203,36 @@ pub fn exodyn_aquatic_tick_f32(
     input: &AquaticInput<f32>,
 ) -> AquaticOutput<f32> {
     emulator.step(input)
+}
+
+/// Kamnik's PDRAMA filter: 7 states, 9 measurements.
+pub type PdramaEkf<T> = Ekf<T, 7, 9>;
+
+/// The PDRAMA filter at rest (HAT upright, no support force) with our placeholder tuning
+/// (the paper gives none, SEEDS E33): process noise small on the integrated angle and
+/// rate, larger on the accelerations and the support force; measurement noise of a MEMS
+/// gyroscope and accelerometers and of inverse-dynamics loads (2 N, 0.5 N·m).
+pub fn pdrama_filter<T: exodyn_runtime::linalg::Scalar>() -> PdramaEkf<T> {
+    let lit = |v: [f64; 7]| v.map(T::lit);
+    Ekf::diagonal(
+        lit([0.0; 7]),
+        lit([0.01, 0.01, 1.0, 1.0, 1.0, 1e4, 1e4]),
+        lit([1e-9, 1e-7, 1e-2, 1e-2, 1e-2, 1e-1, 1e-1]),
+        [1e-4, 2.5e-3, 2.5e-3, 4.0, 4.0, 4.0, 4.0, 0.25, 0.25].map(T::lit),
+    )
+}
+
+/// One 0.5 ms step of the PDRAMA filter (Kamnik S29–S31): predict with the measured
+/// shoulder and hip loads `u`, update with the nine measurements `z` (all present);
+/// returns the estimated support force `(f_y, f_z)` (N), the robot's force reference.
+#[no_mangle]
+#[inline(never)]
+pub fn exodyn_pdrama_step_f32(filter: &mut PdramaEkf<f32>, z: &[f32; 9], u: &[f32; 6]) -> [f32; 2] {
+    let system = pdrama::System::<f32>::new();
+    filter.predict(&system, u);
+    filter.update_batch(&system, z, u, &[true; 9]);
+    let x = filter.state();
+    [x[5], x[6]]
 }
 
 #[cfg(test)]

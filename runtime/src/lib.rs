@@ -1,6 +1,7 @@
 //! `no_std` runtime of exodyn: the scalar trait that generated dynamics code is written
 //! against, the model traits it implements, and what consumes them: the balance
-//! controller ([`control`]) and the aquatic-therapy emulator ([`aquatic`]).
+//! controller ([`control`]), the aquatic-therapy emulator ([`aquatic`]) and the
+//! extended Kalman filter ([`estimate`]).
 //!
 //! Nothing here allocates or panics; the crate builds for `thumbv7em-none-eabihf`.
 //!
@@ -18,6 +19,7 @@
 
 pub mod aquatic;
 pub mod control;
+pub mod estimate;
 pub mod linalg;
 mod model;
 mod real;

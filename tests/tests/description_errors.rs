@@ -126,3 +126,15 @@ fn every_invalid_scenario_is_rejected_with_a_reviewed_message() {
         |label, text| parse_scenario(label, text, base).map(|_| ()),
     );
 }
+
+/// Every invalid state-space description: positioned diagnostics, a reviewed snapshot
+/// each (a bad name inside a formula at its column).
+#[test]
+fn every_invalid_system_is_rejected_with_a_reviewed_message() {
+    snapshot_fixtures(
+        "invalid_systems",
+        "fixtures/invalid_systems",
+        "invalid_systems__",
+        |label, text| exodyn_codegen::description::parse_system(label, text).map(|_| ()),
+    );
+}

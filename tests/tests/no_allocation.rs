@@ -1,7 +1,7 @@
 //! Generated code and the runtime's controllers never allocate: a counting global
 //! allocator sees no allocation across every generated call of the Cass models and a
 //! thousand balance-controller steps (pushes, saturation, faults) and aquatic-emulator
-//! ticks (Kong), in f64 and f32.
+//! ticks (Kong) and EKF steps, in f64 and f32.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -185,4 +185,72 @@ fn aquatic_ticks_do_not_allocate() {
     let ((a, b), allocations) = counting(|| (aquatic_ticks::<f64>(), aquatic_ticks::<f32>()));
     assert!(a.is_finite() && b.is_finite());
     assert_eq!(allocations, 0, "the aquatic emulator allocated");
+}
+
+/// A thousand EKF steps (predict, batch and sequential updates, a mask, a NaN, a gated
+/// outlier, a covariance reset) on a small nonlinear model, in f64 and f32.
+fn ekf_steps<T: Scalar>() -> T {
+    use exodyn_runtime::estimate::{Ekf, EkfModel};
+    struct Swing;
+    impl<T: Scalar> EkfModel<2, 2, 1> for SwingT<T> {
+        type Real = T;
+        fn f(&self, x: &[T; 2], u: &[T; 1]) -> [T; 2] {
+            let dt = T::lit(0.01);
+            [
+                x[0] + dt * x[1],
+                x[1] - dt * (T::lit(9.81) * Real::sin(x[0]) - u[0]),
+            ]
+        }
+        fn f_jacobian(&self, x: &[T; 2], _: &[T; 1]) -> [[T; 2]; 2] {
+            let dt = T::lit(0.01);
+            [
+                [<T as Real>::one(), dt],
+                [-dt * T::lit(9.81) * Real::cos(x[0]), <T as Real>::one()],
+            ]
+        }
+        fn h(&self, x: &[T; 2], _: &[T; 1]) -> [T; 2] {
+            [Real::sin(x[0]), x[1]]
+        }
+        fn h_jacobian(&self, x: &[T; 2], _: &[T; 1]) -> [[T; 2]; 2] {
+            [
+                [Real::cos(x[0]), <T as Real>::zero()],
+                [<T as Real>::zero(), <T as Real>::one()],
+            ]
+        }
+    }
+    struct SwingT<T>(Swing, std::marker::PhantomData<T>);
+    let m = SwingT::<T>(Swing, std::marker::PhantomData);
+    let mut e = Ekf::<T, 2, 2>::diagonal(
+        [T::lit(0.3), <T as Real>::zero()],
+        [T::lit(0.1); 2],
+        [T::lit(1e-5); 2],
+        [T::lit(1e-3); 2],
+    );
+    e.set_gate(Some(T::lit(20.0)));
+    let mut sum = <T as Real>::zero();
+    for tick in 0..1000u32 {
+        let t = T::lit(0.01 * f64::from(tick));
+        let mut z = [T::lit(0.3) * Real::cos(t), T::lit(-0.3) * Real::sin(t)];
+        if tick % 97 == 0 {
+            z[1] = T::lit(f64::NAN);
+        }
+        if tick == 500 {
+            z[0] = T::lit(50.0);
+        }
+        e.predict(&m, &[<T as Real>::zero()]);
+        if tick % 2 == 0 {
+            e.update_batch(&m, &z, &[<T as Real>::zero()], &[true, tick % 5 != 0]);
+        } else {
+            e.update_sequential(&m, &z, &[<T as Real>::zero()], &[true; 2]);
+        }
+        sum += e.state()[0];
+    }
+    sum
+}
+
+#[test]
+fn ekf_steps_do_not_allocate() {
+    let ((a, b), allocations) = counting(|| (ekf_steps::<f64>(), ekf_steps::<f32>()));
+    assert!(Real::is_finite(a) && Real::is_finite(b));
+    assert_eq!(allocations, 0, "the EKF allocated");
 }

@@ -193,3 +193,34 @@ fn kong7_swing_sub_model_buoyancy_and_drag_equations() {
     text.push_str(&d.graph.print_equations(&quantities).unwrap());
     insta::assert_snapshot!(text);
 }
+
+/// Kamnik's PDRAMA filter as the generator derives it from `descriptions/systems/`: the
+/// operation counts of `f`, `h` and their Jacobians, then their equations.
+#[test]
+fn pdrama_system_equations_and_operation_counts() {
+    let path = std::path::Path::new("../descriptions/systems/pdrama.yaml");
+    let system = exodyn_codegen::description::load_system(path).unwrap_or_else(|d| panic!("{d}"));
+    let generated =
+        exodyn_codegen::generate::generate_system(&system, &Default::default()).unwrap();
+    let mut text = format!(
+        "system {} ({} states, {} measurements, {} inputs)\n\n",
+        system.name,
+        system.states.len(),
+        system.measurements.len(),
+        system.inputs.len()
+    );
+    for (name, c) in generated.op_counts() {
+        text.push_str(&format!(
+            "{name:<18} add {:>4} mul {:>4} div {:>3} sin_cos {:>2}\n",
+            c.add, c.mul, c.div, c.sin_cos
+        ));
+    }
+    let quantities: Vec<_> = generated
+        .functions
+        .iter()
+        .flat_map(|(_, q)| q.clone())
+        .collect();
+    text.push('\n');
+    text.push_str(&generated.graph.print_equations(&quantities).unwrap());
+    insta::assert_snapshot!(text);
+}

@@ -155,6 +155,7 @@ mod patient;
 mod scenario;
 mod schema;
 mod submodel;
+pub mod system;
 mod validate;
 
 #[cfg(test)]
@@ -176,6 +177,7 @@ pub use scenario::{
     LoadedScenario, Motion, PelvisSpec, Push, SaturationSpec, Scenario, ScenarioKind, Sweep,
     AQUATIC_FIGURE_KINDS, AQUATIC_SUB_MODELS, FIGURE_KINDS,
 };
+pub use system::{load_system, parse_system, Discretisation, SystemModel};
 pub use validate::{SegmentUse, Side};
 
 pub use crate::anthropometry::MassDistribution;

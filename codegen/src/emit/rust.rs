@@ -367,7 +367,8 @@ fn named_references(e: &LExpr, out: &mut Vec<Id>) {
         | LExpr::Mul(a, b)
         | LExpr::Div(a, b)
         | LExpr::Min(a, b)
-        | LExpr::Max(a, b) => {
+        | LExpr::Max(a, b)
+        | LExpr::Atan2(a, b) => {
             named_references(a, out);
             named_references(b, out);
         }
@@ -564,6 +565,7 @@ impl Emitter<'_> {
                     Unary::Cos => "cos",
                     Unary::Tan => "tan",
                     Unary::Tanh => "tanh",
+                    Unary::Exp => "exp",
                     Unary::Abs => "abs",
                     Unary::Sign => "sgn",
                 };
@@ -571,6 +573,7 @@ impl Emitter<'_> {
             }
             LExpr::Min(a, b) => call("min", vec![self.expr(a), self.expr(b)]),
             LExpr::Max(a, b) => call("max", vec![self.expr(a), self.expr(b)]),
+            LExpr::Atan2(y, x) => call("atan2", vec![self.expr(y), self.expr(x)]),
             LExpr::Select(c, a, b) => {
                 let (c, a, b) = (self.expr(c), self.expr(a), self.expr(b));
                 syn::parse_quote! { if #c > T::zero() { #a } else { #b } }

@@ -11,6 +11,7 @@ mod files;
 mod items;
 mod lqr;
 mod standalone;
+mod system;
 
 use std::fmt;
 use std::path::PathBuf;
@@ -19,6 +20,7 @@ pub use crate::text::RESERVED_MODEL_NAMES;
 pub use builder::Builder;
 pub use files::{write_files, write_if_changed};
 pub use standalone::{write_crate, CrateOptions};
+pub use system::{generate_system, GeneratedSystem};
 
 use crate::description::{self, Model};
 use crate::emit::{EmitError, Function, Input, RustFile};

@@ -146,6 +146,7 @@ impl Graph {
                         let one = self.one();
                         self.sub(one, sq)
                     }
+                    Unary::Exp => id,
                     Unary::Abs => self.sign(a),
                     Unary::Sign => return zero,
                 };
@@ -159,6 +160,16 @@ impl Graph {
             Node::Max(a, b) => {
                 let switch = self.sub(a, b);
                 self.select(switch, d(a), d(b))
+            }
+            Node::Atan2(y, x) => {
+                // d atan2(y, x) = (x dy − y dx) / (x² + y²).
+                let (dy, dx) = (d(y), d(x));
+                let a = self.mul(x, dy);
+                let b = self.mul(y, dx);
+                let num = self.sub(a, b);
+                let (x2, y2) = (self.square(x), self.square(y));
+                let den = self.add(x2, y2);
+                self.div(num, den)
             }
             Node::Select {
                 condition,

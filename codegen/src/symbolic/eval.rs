@@ -60,6 +60,7 @@ enum Step {
     Unary(Unary, u32),
     Min(u32, u32),
     Max(u32, u32),
+    Atan2(u32, u32),
     Select(u32, u32, u32),
 }
 
@@ -100,6 +101,7 @@ impl Tape {
                 Node::Unary(op, a) => Step::Unary(*op, s(a)),
                 Node::Min(a, b) => Step::Min(s(a), s(b)),
                 Node::Max(a, b) => Step::Max(s(a), s(b)),
+                Node::Atan2(y, x) => Step::Atan2(s(y), s(x)),
                 Node::Select {
                     condition,
                     positive,
@@ -195,6 +197,7 @@ impl Tape {
                 Step::Unary(op, a) => op.apply(x(a)),
                 Step::Min(a, b) => libm::fmin(x(a), x(b)),
                 Step::Max(a, b) => libm::fmax(x(a), x(b)),
+                Step::Atan2(a, b) => libm::atan2(x(a), x(b)),
                 Step::Select(c, p, o) => {
                     if x(c) > 0.0 {
                         x(p)

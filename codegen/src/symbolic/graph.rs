@@ -627,7 +627,7 @@ impl Graph {
                     return self.neg(inner);
                 }
                 Unary::Cos | Unary::Abs => return self.unary(op, x),
-                Unary::Sqrt => {}
+                Unary::Sqrt | Unary::Exp => {}
             }
         }
         self.intern(Node::Unary(op, a))
@@ -660,6 +660,24 @@ impl Graph {
     /// `sign(a)`: -1, 0 or 1.
     pub fn sign(&mut self, a: Id) -> Id {
         self.unary(Unary::Sign, a)
+    }
+
+    /// `exp(a)`.
+    pub fn exp(&mut self, a: Id) -> Id {
+        self.unary(Unary::Exp, a)
+    }
+
+    /// `atan2(y, x)`, the angle of the point `(x, y)` in `(−π, π]`; folded on constants
+    /// and odd in `y`.
+    pub fn atan2(&mut self, y: Id, x: Id) -> Id {
+        if let (Some(a), Some(b)) = (self.as_constant(y), self.as_constant(x)) {
+            return self.constant(libm::atan2(a, b));
+        }
+        if let Some(inner) = self.negated(y) {
+            let positive = self.atan2(inner, x);
+            return self.neg(positive);
+        }
+        self.intern(Node::Atan2(y, x))
     }
 
     /// `min(a, b)`.
@@ -729,6 +747,7 @@ impl Graph {
             Node::Unary(op, a) => self.unary(*op, map(*a)),
             Node::Min(a, b) => self.min(map(*a), map(*b)),
             Node::Max(a, b) => self.max(map(*a), map(*b)),
+            Node::Atan2(y, x) => self.atan2(map(*y), map(*x)),
             Node::Select {
                 condition,
                 positive,

@@ -72,6 +72,8 @@ pub enum Unary {
     Tan,
     /// Hyperbolic tangent.
     Tanh,
+    /// Exponential.
+    Exp,
     /// Absolute value.
     Abs,
     /// Mathematical sign: -1, 0 or 1.
@@ -87,6 +89,7 @@ impl Unary {
             Unary::Cos => "cos",
             Unary::Tan => "tan",
             Unary::Tanh => "tanh",
+            Unary::Exp => "exp",
             Unary::Abs => "abs",
             Unary::Sign => "sign",
         }
@@ -101,6 +104,7 @@ impl Unary {
             Unary::Cos => libm::cos(x),
             Unary::Tan => libm::tan(x),
             Unary::Tanh => libm::tanh(x),
+            Unary::Exp => libm::exp(x),
             Unary::Abs => libm::fabs(x),
             Unary::Sign => {
                 if x > 0.0 {
@@ -167,6 +171,8 @@ pub enum Node {
     Min(Id, Id),
     /// The larger operand (canonically ordered).
     Max(Id, Id),
+    /// The four-quadrant arctangent `atan2(y, x)` of `(y, x)`.
+    Atan2(Id, Id),
     /// `if condition > 0 { positive } else { otherwise }`.
     Select {
         /// Tested against zero.
@@ -184,7 +190,7 @@ impl Node {
         match self {
             Node::Const(_) | Node::Symbol(_) => {}
             Node::Add(xs) | Node::Mul(xs) => xs.iter().copied().for_each(f),
-            Node::Div(a, b) | Node::Min(a, b) | Node::Max(a, b) => {
+            Node::Div(a, b) | Node::Min(a, b) | Node::Max(a, b) | Node::Atan2(a, b) => {
                 f(*a);
                 f(*b);
             }

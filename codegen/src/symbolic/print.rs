@@ -124,6 +124,7 @@ impl Printer<'_> {
             LExpr::Call(f, a) => (format!("{}({})", f.name(), self.expr(a)), ATOM),
             LExpr::Min(a, b) => (format!("min({}, {})", self.expr(a), self.expr(b)), ATOM),
             LExpr::Max(a, b) => (format!("max({}, {})", self.expr(a), self.expr(b)), ATOM),
+            LExpr::Atan2(y, x) => (format!("atan2({}, {})", self.expr(y), self.expr(x)), ATOM),
             LExpr::Select(c, a, b) => (
                 format!(
                     "select({} > 0, {}, {})",

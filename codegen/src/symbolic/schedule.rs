@@ -40,6 +40,8 @@ pub enum LExpr {
     Min(Box<LExpr>, Box<LExpr>),
     /// `max(a, b)`.
     Max(Box<LExpr>, Box<LExpr>),
+    /// `atan2(y, x)`.
+    Atan2(Box<LExpr>, Box<LExpr>),
     /// `if c > 0 { a } else { b }`.
     Select(Box<LExpr>, Box<LExpr>, Box<LExpr>),
 }
@@ -184,6 +186,7 @@ impl Schedule {
             Node::Unary(f, a) => LExpr::Call(*f, op(*a)),
             Node::Min(a, b) => LExpr::Min(op(*a), op(*b)),
             Node::Max(a, b) => LExpr::Max(op(*a), op(*b)),
+            Node::Atan2(y, x) => LExpr::Atan2(op(*y), op(*x)),
             Node::Select {
                 condition,
                 positive,
@@ -340,9 +343,15 @@ impl OpCounts {
                     Unary::Sqrt => self.sqrt += 1,
                     Unary::Sin | Unary::Cos | Unary::Tan => self.trig += 1,
                     Unary::Tanh => self.tanh += 1,
+                    Unary::Exp => self.other += 1,
                     Unary::Abs | Unary::Sign => self.other += 1,
                 }
                 self.count(a);
+            }
+            LExpr::Atan2(a, b) => {
+                self.trig += 1;
+                self.count(a);
+                self.count(b);
             }
             LExpr::Min(a, b) | LExpr::Max(a, b) => {
                 self.other += 1;

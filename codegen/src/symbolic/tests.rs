@@ -3,7 +3,8 @@
 use super::*;
 
 /// Builds an s-expression such as `(* (+ x 0) 1)` in `g`. Words are symbols, numbers are
-/// constants; operators: `+ - * / neg pow sqrt sin cos tan tanh abs sign min max select`.
+/// constants; operators: `+ - * / neg pow sqrt sin cos tan tanh exp atan2 abs sign min max
+/// select`.
 pub(crate) fn parse(g: &mut Graph, text: &str) -> Id {
     let tokens: Vec<String> = text
         .replace('(', " ( ")
@@ -51,6 +52,8 @@ fn parse_at(g: &mut Graph, tokens: &[String], pos: &mut usize) -> Id {
         ("cos", &[a]) => g.cos(a),
         ("tan", &[a]) => g.tan(a),
         ("tanh", &[a]) => g.tanh(a),
+        ("exp", &[a]) => g.exp(a),
+        ("atan2", &[a, b]) => g.atan2(a, b),
         ("abs", &[a]) => g.abs(a),
         ("sign", &[a]) => g.sign(a),
         ("min", &[a, b]) => g.min(a, b),
@@ -189,6 +192,9 @@ fn derivatives_by_rule() {
         ("(sqrt x)", "1/(2*sqrt(x))"),
         ("(abs x)", "sign(x)"),
         ("(min x y)", "select(y - x > 0, 1, 0)"),
+        ("(exp (* 2 x))", "2*exp(2*x)"),
+        ("(atan2 y x)", "-y/(x^2 + y^2)"),
+        ("(atan2 x y)", "y/(x^2 + y^2)"),
         ("(+ y 3)", "0"),
     ];
     for (input, expected) in cases {
@@ -351,4 +357,59 @@ fn sums_that_cancel_to_rounding_are_zero_and_unit_coefficients_are_one() {
     let big = g.scale(f64::INFINITY, x);
     let with_inf = g.sum(&[big, y]);
     assert_ne!(with_inf, y);
+}
+
+#[test]
+fn exp_and_atan2_fold_evaluate_and_differentiate() {
+    let mut g = graph();
+    check("(exp 0)", "1");
+    check("(atan2 1 1)", &format!("{}", std::f64::consts::FRAC_PI_4));
+    check("(atan2 (neg y) x)", "-atan2(y, x)");
+    let (x, y) = (g.find_symbol("x").unwrap(), g.find_symbol("y").unwrap());
+    // Against libm and central differences in all four quadrants.
+    let e = parse(&mut g, "(* (exp (* 0.3 x)) (atan2 y x))");
+    let (dx, dy) = (g.derivative(e, x).unwrap(), g.derivative(e, y).unwrap());
+    let at = |g: &Graph, id: Id, a: f64, b: f64| -> f64 {
+        g.eval(
+            &[id],
+            &Bindings::new().with(x, a).with(y, b),
+            EvalOptions::default(),
+        )
+        .unwrap()[0]
+    };
+    for (a, b) in [
+        (0.7, 0.2),
+        (-0.7, 0.2),
+        (-0.7, -0.2),
+        (0.7, -0.2),
+        (0.1, 2.0),
+    ] {
+        let v = at(&g, e, a, b);
+        assert!((v - libm::exp(0.3 * a) * libm::atan2(b, a)).abs() < 1e-15);
+        let h = 1e-6;
+        let fx = (at(&g, e, a + h, b) - at(&g, e, a - h, b)) / (2.0 * h);
+        let fy = (at(&g, e, a, b + h) - at(&g, e, a, b - h)) / (2.0 * h);
+        assert!((at(&g, dx, a, b) - fx).abs() < 1e-8, "d/dx at ({a}, {b})");
+        assert!((at(&g, dy, a, b) - fy).abs() < 1e-8, "d/dy at ({a}, {b})");
+    }
+}
+
+#[test]
+fn exp_and_atan2_are_emitted_as_runtime_calls() {
+    use crate::emit::{Function, Input, RustFile};
+    let mut g = graph();
+    let (x, y) = (g.find_symbol("x").unwrap(), g.find_symbol("y").unwrap());
+    let e = parse(&mut g, "(+ (exp x) (atan2 y x))");
+    let mut file = RustFile::new("exp_atan2", b"");
+    file.function(Function {
+        name: "f".into(),
+        doc: String::new(),
+        inputs: vec![Input::array("v", vec![x, y])],
+        outputs: vec![Quantity::scalar("out", e)],
+    });
+    let code = file.render(&g).unwrap();
+    assert!(
+        code.contains("T::exp(") && code.contains("T::atan2("),
+        "{code}"
+    );
 }

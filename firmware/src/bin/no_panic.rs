@@ -1,5 +1,5 @@
-//! Link-time proof that the balance controller's control period and the aquatic
-//! emulator's tick for both legs have no panic path on the Cortex-M4F: the image's panic handler calls a function that does not exist, so
+//! Link-time proof that the balance controller's control period, the aquatic emulator's
+//! tick for both legs and the PDRAMA filter's step have no panic path on the Cortex-M4F: the image's panic handler calls a function that does not exist, so
 //! the link fails if, after optimisation, anything in the loop can still panic
 //! (a bounds check, an overflow check, an `unwrap`, an assertion inside nalgebra).
 //!
@@ -15,7 +15,7 @@ mod image {
     use exodyn_examples::{
         aquatic_emulator, balance_controller_f32, exodyn_aquatic_tick_f32,
         exodyn_balance_step_arrays_f32, exodyn_balance_step_f32, exodyn_law_arrays_f32,
-        exodyn_law_nalgebra_f32, forward_dynamics_f32,
+        exodyn_law_nalgebra_f32, exodyn_pdrama_step_f32, forward_dynamics_f32, pdrama_filter,
     };
     use exodyn_runtime::aquatic::AquaticInput;
     use exodyn_runtime::linalg::{from_rows, Vector};
@@ -32,6 +32,10 @@ mod image {
     // The aquatic loop's sensors (angles, rates, contact per leg) and motor commands.
     static mut LEGS: [[f32; 7]; 2] = [[0.0; 7]; 2];
     static mut COMMANDS: [[f32; 3]; 2] = [[0.0; 3]; 2];
+    // The PDRAMA filter's measurements and inputs, and the support force it estimates.
+    static mut PDRAMA_Z: [f32; 9] = [0.0; 9];
+    static mut PDRAMA_U: [f32; 6] = [0.0; 6];
+    static mut SUPPORT: [f32; 2] = [0.0; 2];
 
     /// The control loop: one controller step per period, the same law on plain arrays,
     /// the plant's forward dynamics as an on-target simulator would call it, and one
@@ -40,6 +44,7 @@ mod image {
     pub extern "C" fn _start() -> ! {
         let mut controller = balance_controller_f32(13.0);
         let mut aquatic = aquatic_emulator::<f32>().ok();
+        let mut filter = pdrama_filter::<f32>();
         loop {
             // SAFETY: single-threaded image; the statics are only accessed here.
             let (q, qd) = unsafe {
@@ -80,6 +85,14 @@ mod image {
                 }
                 None => [[0.0; 3]; 2],
             };
+            // SAFETY: as above.
+            let (z, u) = unsafe {
+                (
+                    read_volatile(addr_of!(PDRAMA_Z)),
+                    read_volatile(addr_of!(PDRAMA_U)),
+                )
+            };
+            let support = exodyn_pdrama_step_f32(&mut filter, &z, &u);
             #[cfg(feature = "reachable-panic")]
             let qdd = [qdd[status as usize]; 5];
             // SAFETY: as above.
@@ -90,6 +103,7 @@ mod image {
                 write_volatile(addr_of_mut!(PLAIN), plain);
                 write_volatile(addr_of_mut!(PRODUCTS), [by_nalgebra.into(), by_arrays]);
                 write_volatile(addr_of_mut!(COMMANDS), commands);
+                write_volatile(addr_of_mut!(SUPPORT), support);
             }
         }
     }

@@ -1,0 +1,300 @@
+//! State-space systems written as formulas (`descriptions/systems/`): the generated
+//! Jacobians against central differences of the generated functions, Kamnik's PDRAMA
+//! filter against eqs. 14 and 16 as SEEDS prints them, the discretisations of a
+//! continuous system against their formulas, and the PDRAMA EKF recovering a known robot
+//! force from consistent synthetic data (SC8).
+
+use exodyn_codegen::description::{parse_system, Discretisation};
+use exodyn_codegen::generate::{generate_system, GeneratedSystem};
+use exodyn_codegen::symbolic::{Bindings, EvalOptions};
+use exodyn_generated::pdrama;
+use exodyn_runtime::estimate::{Ekf, EkfModel};
+
+/// A deterministic stream in [-1, 1) and standard normal (Box–Muller).
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+    fn normal(&mut self) -> f64 {
+        let (a, b) = (0.5 * (self.uniform() + 1.0), 0.5 * (self.uniform() + 1.0));
+        (-2.0 * a.max(1e-300).ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+    }
+}
+
+const MASS: f64 = 50.8;
+const INERTIA: f64 = 2.35;
+const G: f64 = 9.81;
+const HIP: (f64, f64) = (0.0, -0.26);
+const SHOULDER: (f64, f64) = (0.0, 0.24);
+
+/// The moment about x of a load at a HAT-frame point (SEEDS S33's M_P).
+fn moment((ry, rz): (f64, f64), phi: f64, fy: f64, fz: f64) -> f64 {
+    (ry * phi.cos() - rz * phi.sin()) * fz - (ry * phi.sin() + rz * phi.cos()) * fy
+}
+
+#[test]
+fn pdrama_jacobians_are_the_derivatives_of_f_and_h() {
+    let m = pdrama::System::<f64>::new();
+    let mut rng = Rng(3);
+    for _ in 0..20 {
+        let x: [f64; 7] =
+            std::array::from_fn(|i| [0.6, 2.0, 10.0, 3.0, 3.0, 300.0, 300.0][i] * rng.uniform());
+        let u: [f64; 6] = std::array::from_fn(|_| 200.0 * rng.uniform());
+        let (fj, hj) = (m.f_jacobian(&x, &u), m.h_jacobian(&x, &u));
+        for c in 0..7 {
+            let h = 1e-6 * (1.0 + x[c].abs());
+            let (mut a, mut b) = (x, x);
+            a[c] += h;
+            b[c] -= h;
+            let (fa, fb, ha, hb) = (m.f(&a, &u), m.f(&b, &u), m.h(&a, &u), m.h(&b, &u));
+            for r in 0..7 {
+                let fd = (fa[r] - fb[r]) / (2.0 * h);
+                assert!(
+                    (fj[r][c] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "F[{r}][{c}]: {} vs {fd}",
+                    fj[r][c]
+                );
+            }
+            for r in 0..9 {
+                let fd = (ha[r] - hb[r]) / (2.0 * h);
+                assert!(
+                    (hj[r][c] - fd).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "H[{r}][{c}]: {} vs {fd}",
+                    hj[r][c]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn pdrama_rows_are_kamniks_equations_as_seeds_prints_them() {
+    let m = pdrama::System::<f64>::new();
+    let mut rng = Rng(9);
+    for _ in 0..20 {
+        let x: [f64; 7] =
+            std::array::from_fn(|i| [0.6, 2.0, 10.0, 3.0, 3.0, 300.0, 300.0][i] * rng.uniform());
+        let u: [f64; 6] = std::array::from_fn(|_| 200.0 * rng.uniform());
+        let [phi, phi_d, phi_dd, a_y, a_z, fy_r, fz_r] = x;
+        let [fy_h, fz_h, fy_s, fz_s, mx_h, mx_s] = u;
+        let (c, s) = (phi.cos(), phi.sin());
+        let ((ryh, rzh), (rys, rzs), (ryr, rzr)) = (HIP, SHOULDER, HIP);
+        // Eq. 14's left-hand side, written out as printed (S33).
+        let eq14 = mx_h + mx_s - rzh * c * fy_h + ryh * c * fz_h - ryh * s * fy_h - rzh * s * fz_h
+            + rys * c * fz_s
+            - rzs * c * fy_s
+            - rys * s * fy_s
+            - rzs * s * fz_s
+            - rzr * c * fy_r
+            + ryr * c * fz_r
+            - ryr * s * fy_r
+            - rzr * s * fz_r;
+        let f = m.f(&x, &u);
+        let dt = pdrama::PERIOD;
+        let expected_f = [
+            phi + dt * phi_d + 0.5 * dt * dt * phi_dd,
+            phi_d + dt * phi_dd,
+            eq14 / INERTIA,
+            (fy_h + fy_s + fy_r) / MASS,
+            (fz_h + fz_r + fz_s - G * MASS) / MASS,
+            MASS * a_y - fy_h - fy_s,
+            MASS * G + MASS * a_z - fz_h - fz_s,
+        ];
+        // h₈ as printed in S35, h₉ with −m_x,sh in place of −m_x,hip.
+        let h8 = INERTIA * phi_dd + rzh * c * fy_h - ryh * c * fz_h + rzr * c * fy_r
+            - ryr * c * fz_r
+            - mx_h
+            - c * fz_s * rys
+            + c * fy_s * rzs
+            + ryh * fy_h * s
+            + rzh * fz_h * s
+            + ryr * fy_r * s
+            + rzr * fz_r * s
+            + fy_s * rys * s
+            + fz_s * rzs * s;
+        let h9 = h8 + mx_h - mx_s;
+        let expected_h = [
+            phi_d,
+            a_y * c + a_z * s,
+            -a_y * s + a_z * c,
+            a_y * MASS - fy_r - fy_h,
+            MASS * G + a_z * MASS - fz_r - fz_h,
+            a_y * MASS - fy_s - fy_r,
+            MASS * G + a_z * MASS - fz_s - fz_r,
+            h8,
+            h9,
+        ];
+        let h = m.h(&x, &u);
+        for (i, (a, b)) in f.iter().zip(expected_f).enumerate() {
+            assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "f[{i}] {a} vs {b}");
+        }
+        for (i, (a, b)) in h.iter().zip(expected_h).enumerate() {
+            assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "h[{i}] {a} vs {b}");
+        }
+        // The moment helper is eq. 14's compact form.
+        let compact = mx_h
+            + mx_s
+            + moment(HIP, phi, fy_h, fz_h)
+            + moment(SHOULDER, phi, fy_s, fz_s)
+            + moment(HIP, phi, fy_r, fz_r);
+        assert!((compact - eq14).abs() < 1e-9 * (1.0 + eq14.abs()));
+        // The literal rows (f₁ = φ, f₂ = φ̇) are one parameter away.
+        let mut literal = pdrama::System::<f64>::new();
+        literal.p = [0.0];
+        let fl = literal.f(&x, &u);
+        assert_eq!((fl[0], fl[1]), (phi, phi_d));
+    }
+    assert_eq!(pdrama::SIZES, (7, 9, 6));
+    assert_eq!(pdrama::MEASUREMENT_NAMES[7], "m_x_sh");
+}
+
+fn eval(g: &GeneratedSystem, name: &str, values: &[(&str, f64)]) -> Vec<f64> {
+    let outputs = g.outputs(name).expect("a function");
+    let roots: Vec<_> = outputs
+        .iter()
+        .flat_map(|q| q.entries.iter().copied())
+        .collect();
+    let mut b = Bindings::new();
+    for (n, v) in values {
+        b = b.with(g.graph.find_symbol(n).expect("symbol"), *v);
+    }
+    g.graph
+        .eval(&roots, &b, EvalOptions::default())
+        .expect("finite")
+}
+
+#[test]
+fn continuous_systems_are_discretised_as_documented() {
+    let text = std::fs::read_to_string("fixtures/systems/pendulum.yaml").unwrap();
+    let mut system =
+        parse_system("fixtures/systems/pendulum.yaml", &text).unwrap_or_else(|d| panic!("{d}"));
+    let rate = |th: f64, om: f64, tq: f64| [om, -9.81 / 0.8 * th.sin() - 0.3 * om + tq];
+    let dt = 0.01;
+    for method in [Discretisation::Heun, Discretisation::Euler] {
+        system.continuous = Some(method);
+        let g = generate_system(&system, &Default::default()).unwrap();
+        let at = |th: f64, om: f64, tq: f64| {
+            eval(&g, "f", &[("theta", th), ("omega", om), ("torque", tq)])
+        };
+        let (th, om, tq) = (0.7, -1.2, 0.4);
+        let k1 = rate(th, om, tq);
+        let expected = match method {
+            Discretisation::Euler => [th + dt * k1[0], om + dt * k1[1]],
+            Discretisation::Heun => {
+                let k2 = rate(th + dt * k1[0], om + dt * k1[1], tq);
+                [
+                    th + 0.5 * dt * (k1[0] + k2[0]),
+                    om + 0.5 * dt * (k1[1] + k2[1]),
+                ]
+            }
+        };
+        let f = at(th, om, tq);
+        for i in 0..2 {
+            assert!((f[i] - expected[i]).abs() < 1e-14, "{method:?} f[{i}]");
+        }
+        // F and ∂f/∂u by central differences.
+        let fx = eval(
+            &g,
+            "f_jacobian",
+            &[("theta", th), ("omega", om), ("torque", tq)],
+        );
+        let fu = eval(
+            &g,
+            "f_input_jacobian",
+            &[("theta", th), ("omega", om), ("torque", tq)],
+        );
+        let h = 1e-6;
+        for (c, shift) in [(0, [h, 0.0, 0.0]), (1, [0.0, h, 0.0]), (2, [0.0, 0.0, h])] {
+            let a = at(th + shift[0], om + shift[1], tq + shift[2]);
+            let b = at(th - shift[0], om - shift[1], tq - shift[2]);
+            for r in 0..2 {
+                let fd = (a[r] - b[r]) / (2.0 * h);
+                let analytic = if c < 2 { fx[2 * r + c] } else { fu[r] };
+                assert!((analytic - fd).abs() < 1e-8, "{method:?} ∂f{r}/∂{c}");
+            }
+        }
+        assert!(g.code.contains("pub fn f_input_jacobian"));
+    }
+}
+
+/// A HAT moving through a standing-up-like motion with the robot pushing a known force:
+/// the shoulder load and moment chosen, the hip load and moment what the balance then
+/// needs (eqs. 12–14), the sensors noisy.
+#[test]
+fn the_pdrama_filter_recovers_a_known_robot_force() {
+    let m = pdrama::System::<f64>::new();
+    let dt = pdrama::PERIOD;
+    let robot = [40.0, 180.0]; // N, the force to recover
+    let sigma = [0.01, 0.05, 0.05, 2.0, 2.0, 2.0, 2.0, 0.5, 0.5];
+    let mut rng = Rng(21);
+    let x0 = [0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let mut e = Ekf::<f64, 7, 9>::diagonal(
+        x0,
+        [0.01, 0.01, 1.0, 1.0, 1.0, 1e4, 1e4],
+        [1e-9, 1e-7, 1e-2, 1e-2, 1e-2, 1e-1, 1e-1],
+        sigma.map(|s| s * s),
+    );
+    e.set_gate(Some(40.0));
+    let steps = 4000; // 2 s at 2 kHz
+    let mut last = [0.0; 7];
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        // φ from 0.5 rad (leaning forward) to upright, the COM accelerating up and back.
+        let phi = 0.5 * (1.0 - (0.5 * std::f64::consts::PI * t / 2.0).sin());
+        let phi_d = -0.5
+            * (0.5 * std::f64::consts::PI / 2.0)
+            * (0.5 * std::f64::consts::PI * t / 2.0).cos();
+        let phi_dd = 0.5
+            * (0.5 * std::f64::consts::PI / 2.0f64).powi(2)
+            * (0.5 * std::f64::consts::PI * t / 2.0).sin();
+        let (a_y, a_z) = (-0.3 * (2.0 * t).sin(), 0.8 * (1.5 * t).cos());
+        let (fy_s, fz_s) = (20.0 * t.sin(), 150.0 + 30.0 * (3.0 * t).cos());
+        let (fy_h, fz_h) = (
+            MASS * a_y - fy_s - robot[0],
+            MASS * (a_z + G) - fz_s - robot[1],
+        );
+        let mx_s = 5.0 * t.cos();
+        let mx_h = INERTIA * phi_dd
+            - mx_s
+            - moment(HIP, phi, fy_h, fz_h)
+            - moment(SHOULDER, phi, fy_s, fz_s)
+            - moment(HIP, phi, robot[0], robot[1]);
+        let truth = [phi, phi_d, phi_dd, a_y, a_z, robot[0], robot[1]];
+        let u = [fy_h, fz_h, fy_s, fz_s, mx_h, mx_s];
+        // The filter's h at the truth reproduces the measured loads exactly.
+        let z_true = m.h(&truth, &u);
+        for (j, (zt, ut)) in z_true[3..]
+            .iter()
+            .zip([fy_s, fz_s, fy_h, fz_h, mx_s, mx_h])
+            .enumerate()
+        {
+            assert!((zt - ut).abs() < 1e-6, "h[{}] at the truth", j + 3);
+        }
+        let z: [f64; 9] = std::array::from_fn(|j| z_true[j] + sigma[j] * rng.normal());
+        let u_noisy: [f64; 6] =
+            std::array::from_fn(|j| u[j] + [2.0, 2.0, 2.0, 2.0, 0.5, 0.5][j] * rng.normal());
+        e.predict(&m, &u_noisy);
+        e.update_batch(&m, &z, &u_noisy, &[true; 9]);
+        last = e.state();
+    }
+    let s = e.stats();
+    eprintln!(
+        "robot force estimate {:?} (truth {robot:?}), gated {:?}",
+        &last[5..],
+        s.gated
+    );
+    assert_eq!(s.failed_predictions, 0);
+    assert_eq!(s.recoveries, 0);
+    assert!(
+        (last[5] - robot[0]).abs() < 5.0 && (last[6] - robot[1]).abs() < 5.0,
+        "estimated robot force {:?}",
+        &last[5..]
+    );
+    assert!(s.gated.iter().all(|&n| n < steps as u32 / 20), "{s:?}");
+}
