@@ -41,7 +41,7 @@ struct ModelArgs {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Validate a model description.
+    /// Validate a model description, or a state-space system (`descriptions/systems/`).
     Check(ModelArgs),
     /// Print the generated module, or write a standalone no_std crate into a directory.
     Generate {
@@ -309,7 +309,51 @@ fn load(a: &ModelArgs) -> Result<Loaded, Failure> {
     }
 }
 
+/// Whether a file reads as a state-space system description: top-level `states:` and no
+/// `links:`. Anything else — unreadable, not a regular file (a FIFO is read only once,
+/// by the model loader), over 16 MiB — is checked as a model.
+fn is_system_file(path: &std::path::Path) -> bool {
+    let regular = std::fs::metadata(path).is_ok_and(|m| m.is_file() && m.len() <= 16 << 20);
+    if !regular {
+        return false;
+    }
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return false;
+    };
+    let top = |key: &str| text.lines().any(|l| l.starts_with(key));
+    top("states:") && !top("links:")
+}
+
+fn check_system(a: &ModelArgs, out: &mut Out) -> Result<(), Failure> {
+    if a.patient.is_some() {
+        return Err(Failure::input(
+            "error: a state-space system takes no patient: `--patient` is for link models",
+        ));
+    }
+    let system = description::load_system(&a.model).map_err(Failure::input)?;
+    let generated = exodyn_codegen::generate::generate_system(&system, &Default::default())
+        .map_err(Failure::input)?;
+    let operations: usize = generated
+        .op_counts()
+        .iter()
+        .map(|(_, c)| c.arithmetic())
+        .sum();
+    let runtime = system.parameters.iter().filter(|p| p.2).count();
+    out.write(&format!(
+        "ok: system `{}`: {} states, {} inputs, {} measurements, {runtime} runtime parameter{}; {} ({operations} operations)\n",
+        system.name,
+        system.states.len(),
+        system.inputs.len(),
+        system.measurements.len(),
+        if runtime == 1 { "" } else { "s" },
+        generated.functions.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(", "),
+    ))
+}
+
 fn check(a: &ModelArgs, out: &mut Out) -> Result<(), Failure> {
+    if is_system_file(&a.model) {
+        return check_system(a, out);
+    }
     let model = load(a)?.model;
     let estimate = exodyn_codegen::mechanics::estimated_nodes(&model);
     let limit = exodyn_codegen::mechanics::DEFAULT_NODE_LIMIT;

@@ -41,6 +41,21 @@ fn check_accepts_every_shipped_model() {
 }
 
 #[test]
+fn check_reads_state_space_systems() {
+    let out = exodyn(&["check", "descriptions/systems/pdrama.yaml"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let stdout = text(&out.stdout);
+    assert!(stdout.starts_with("ok: system `pdrama`: 7 states, 6 inputs, 9 measurements, 1 runtime parameter; f, f_jacobian, h, h_jacobian"), "{stdout}");
+    let out = exodyn(&["check", "tests/fixtures/invalid_systems/unknown_name.yaml"]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = text(&out.stderr);
+    assert!(
+        stderr.contains("unknown_name.yaml:10:26") && stderr.contains("unknown name `vv`"),
+        "{stderr}"
+    );
+}
+
+#[test]
 fn bad_input_exits_2_with_a_located_message_and_writes_nothing() {
     let bad = "tests/fixtures/invalid/negative_mass.yaml";
     let out = exodyn(&["check", bad]);

@@ -298,3 +298,49 @@ fn the_pdrama_filter_recovers_a_known_robot_force() {
     );
     assert!(s.gated.iter().all(|&n| n < steps as u32 / 20), "{s:?}");
 }
+
+/// SC8's consistency: truth drawn from the filter's own model (`x_{k+1} = f(x_k, u_k) +
+/// w`, `z = h(x, u) + v`, `w`, `v`, `x₀` Gaussian with the filter's `Q`, `R`, `P₀`),
+/// so the NEES of a consistent filter averages the state dimension, 7.
+#[test]
+fn the_pdrama_filter_is_consistent_with_its_own_noise_model() {
+    let m = pdrama::System::<f64>::new();
+    let q: [f64; 7] = [1e-8, 1e-6, 1e-2, 1e-3, 1e-3, 1.0, 1.0];
+    let r: [f64; 9] = [1e-4, 2.5e-3, 2.5e-3, 4.0, 4.0, 4.0, 4.0, 0.25, 0.25];
+    let p0: [f64; 7] = [1e-3, 1e-3, 1.0, 0.1, 0.1, 100.0, 100.0];
+    let (runs, steps) = (30u32, 400u32);
+    let mut sum = 0.0;
+    for run in 0..runs {
+        let mut rng = Rng(1000 + u64::from(run));
+        let mean = [0.3, 0.0, 0.0, 0.0, 0.0, 40.0, 180.0];
+        let mut x: [f64; 7] = std::array::from_fn(|i| mean[i] + p0[i].sqrt() * rng.normal());
+        let mut e = Ekf::<f64, 7, 9>::diagonal(mean, p0, q, r);
+        for k in 0..steps {
+            let t = f64::from(k) * pdrama::PERIOD;
+            let u = [
+                -40.0 + 5.0 * t,
+                300.0,
+                3.0 * (5.0 * t).sin(),
+                20.0,
+                1.0,
+                2.0,
+            ];
+            let next = m.f(&x, &u);
+            x = std::array::from_fn(|i| next[i] + q[i].sqrt() * rng.normal());
+            let h = m.h(&x, &u);
+            let z: [f64; 9] = std::array::from_fn(|j| h[j] + r[j].sqrt() * rng.normal());
+            e.predict(&m, &u);
+            e.update_batch(&m, &z, &u, &[true; 9]);
+            let err =
+                nalgebra::SVector::<f64, 7>::from(x) - nalgebra::SVector::<f64, 7>::from(e.state());
+            sum += err.dot(&(e.covariance().try_inverse().expect("P invertible") * err));
+        }
+    }
+    let mean = sum / f64::from(runs * steps);
+    let band = 3.0 * (14.0 / f64::from(runs * steps)).sqrt() * 10f64.sqrt();
+    eprintln!("PDRAMA NEES mean {mean} (7 ± {band})");
+    assert!(
+        (mean - 7.0).abs() < band,
+        "NEES mean {mean}, expected 7 ± {band}"
+    );
+}
