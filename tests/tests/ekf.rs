@@ -8,6 +8,9 @@
     reason = "the textbook filter indexes as the formulas do"
 )]
 
+mod common;
+
+use common::Rng;
 use exodyn_runtime::estimate::{Ekf, EkfModel};
 use exodyn_runtime::linalg::{Matrix, Scalar};
 use exodyn_runtime::Real;
@@ -57,23 +60,6 @@ struct PendulumT<T>(Pendulum, std::marker::PhantomData<T>);
 
 fn pendulum<T>() -> PendulumT<T> {
     PendulumT(Pendulum { dt: 0.01 }, std::marker::PhantomData)
-}
-
-/// A deterministic stream: uniform in [0, 1) and standard normal (Box–Muller).
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (a, b) = (self.uniform().max(1e-300), self.uniform());
-        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
-    }
 }
 
 type Dense = Vec<Vec<f64>>;

@@ -8,6 +8,7 @@
 mod common;
 
 use common::reference::{cross, dot, Reference, V3};
+use common::Rng;
 use exodyn_codegen::description::{self, Model, QuantityKind};
 use exodyn_codegen::mechanics::{Derivation, FunctionId};
 use exodyn_codegen::symbolic::{Bindings, Tape};
@@ -27,22 +28,6 @@ fn sub_model(model: &Model, name: &str) -> Model {
         .and_then(|h| h.sub_models.iter().find(|s| s.name == name))
         .unwrap_or_else(|| panic!("no sub-model {name}"));
     model.sub_model(spec).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// A deterministic pseudo-random stream in [-1, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-    fn vec(&mut self, n: usize, scale: f64) -> Vec<f64> {
-        (0..n).map(|_| scale * self.next()).collect()
-    }
 }
 
 /// Gauss–Legendre nodes and weights on [-1, 1] (Newton on the Legendre polynomial).

@@ -4,28 +4,14 @@
 //! continuous system against their formulas, and the PDRAMA EKF recovering a known robot
 //! force from consistent synthetic data (SC8).
 
+mod common;
+
+use common::Rng;
 use exodyn_codegen::description::{parse_system, Discretisation};
 use exodyn_codegen::generate::{generate_system, GeneratedSystem};
 use exodyn_codegen::symbolic::{Bindings, EvalOptions};
 use exodyn_generated::pdrama;
 use exodyn_runtime::estimate::{Ekf, EkfModel};
-
-/// A deterministic stream in [-1, 1) and standard normal (Box–Muller).
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-    fn normal(&mut self) -> f64 {
-        let (a, b) = (0.5 * (self.uniform() + 1.0), 0.5 * (self.uniform() + 1.0));
-        (-2.0 * a.max(1e-300).ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
-    }
-}
 
 const MASS: f64 = 50.8;
 const INERTIA: f64 = 2.35;
@@ -44,8 +30,8 @@ fn pdrama_jacobians_are_the_derivatives_of_f_and_h() {
     let mut rng = Rng(3);
     for _ in 0..20 {
         let x: [f64; 7] =
-            std::array::from_fn(|i| [0.6, 2.0, 10.0, 3.0, 3.0, 300.0, 300.0][i] * rng.uniform());
-        let u: [f64; 6] = std::array::from_fn(|_| 200.0 * rng.uniform());
+            std::array::from_fn(|i| [0.6, 2.0, 10.0, 3.0, 3.0, 300.0, 300.0][i] * rng.next());
+        let u: [f64; 6] = std::array::from_fn(|_| 200.0 * rng.next());
         let (fj, hj) = (m.f_jacobian(&x, &u), m.h_jacobian(&x, &u));
         for c in 0..7 {
             let h = 1e-6 * (1.0 + x[c].abs());
@@ -79,8 +65,8 @@ fn pdrama_rows_are_kamniks_equations_as_seeds_prints_them() {
     let mut rng = Rng(9);
     for _ in 0..20 {
         let x: [f64; 7] =
-            std::array::from_fn(|i| [0.6, 2.0, 10.0, 3.0, 3.0, 300.0, 300.0][i] * rng.uniform());
-        let u: [f64; 6] = std::array::from_fn(|_| 200.0 * rng.uniform());
+            std::array::from_fn(|i| [0.6, 2.0, 10.0, 3.0, 3.0, 300.0, 300.0][i] * rng.next());
+        let u: [f64; 6] = std::array::from_fn(|_| 200.0 * rng.next());
         let [phi, phi_d, phi_dd, a_y, a_z, fy_r, fz_r] = x;
         let [fy_h, fz_h, fy_s, fz_s, mx_h, mx_s] = u;
         let (c, s) = (phi.cos(), phi.sin());

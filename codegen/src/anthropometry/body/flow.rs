@@ -36,31 +36,11 @@ impl Body {
                 .into_iter()
                 .collect();
         }
-        let trunk = self.length(Segment::Trunk).unwrap_or(0.0);
-        let head = self.length(Segment::Head).unwrap_or(0.0);
-        let shoulder = self
-            .distances
-            .get("hip_to_shoulder")
-            .map_or(0.0, |d| d.value);
-        let half_width = self
-            .distances
-            .get("shoulder_width")
-            .map_or(0.0, |d| d.value)
-            / 2.0;
-        let upper = self.length(Segment::UpperArm).unwrap_or(0.0);
-        let fore = self.length(Segment::Forearm).unwrap_or(0.0);
         let down = [0.0, 0.0, -1.0];
-        let mut lines = Vec::new();
-        let mut add = |s, start| lines.extend(self.flow_line(s, start, down));
-        add(Segment::Trunk, [0.0, 0.0, trunk]);
-        add(Segment::Head, [0.0, 0.0, trunk + head]);
-        for side in [-1.0, 1.0] {
-            let y = side * half_width;
-            add(Segment::UpperArm, [0.0, y, shoulder]);
-            add(Segment::Forearm, [0.0, y, shoulder - upper]);
-            add(Segment::Hand, [0.0, y, shoulder - upper - fore]);
-        }
-        lines
+        self.hat_parts()
+            .into_iter()
+            .filter_map(|(part, start)| self.flow_line(part, start, down))
+            .collect()
     }
 
     /// One solid's line from `start` along `direction`.

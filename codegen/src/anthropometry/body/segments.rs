@@ -219,20 +219,47 @@ impl Body {
         }
     }
 
-    /// The HAT: union of its parts (module docs), or Winter's HAT row for regression.
-    pub(super) fn hat(&self, method: Method) -> Result<SegmentInertia, Issue> {
-        let l = self.length(Segment::Hat).unwrap_or(0.0);
+    /// Where the HAT's parts start, in the HAT frame (origin at the hip-joint centre):
+    /// trunk and head at their cranial ends, each arm's upper arm, forearm and hand
+    /// hanging from its shoulder; every part's frame points down from there.
+    pub(super) fn hat_parts(&self) -> [(Segment, [f64; 3]); 8] {
         let trunk = self.length(Segment::Trunk).unwrap_or(0.0);
         let head = self.length(Segment::Head).unwrap_or(0.0);
         let shoulder = self
             .distances
             .get("hip_to_shoulder")
             .map_or(0.0, |d| d.value);
-        let half_width = self
+        let y = self
             .distances
             .get("shoulder_width")
             .map_or(0.0, |d| d.value)
             / 2.0;
+        let upper = self.length(Segment::UpperArm).unwrap_or(0.0);
+        let fore = self.length(Segment::Forearm).unwrap_or(0.0);
+        let arm = |y: f64| {
+            [
+                (Segment::UpperArm, [0.0, y, shoulder]),
+                (Segment::Forearm, [0.0, y, shoulder - upper]),
+                (Segment::Hand, [0.0, y, shoulder - upper - fore]),
+            ]
+        };
+        let [l0, l1, l2] = arm(-y);
+        let [r0, r1, r2] = arm(y);
+        [
+            (Segment::Trunk, [0.0, 0.0, trunk]),
+            (Segment::Head, [0.0, 0.0, trunk + head]),
+            l0,
+            l1,
+            l2,
+            r0,
+            r1,
+            r2,
+        ]
+    }
+
+    /// The HAT: union of its parts (module docs), or Winter's HAT row for regression.
+    pub(super) fn hat(&self, method: Method) -> Result<SegmentInertia, Issue> {
+        let l = self.length(Segment::Hat).unwrap_or(0.0);
         let down = [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]];
         let mut parts = Vec::new();
         let mut volume = Some(0.0);
@@ -242,16 +269,8 @@ impl Body {
             parts.push(part.distribution.moved(rotation, origin));
             Ok(())
         };
-        // Trunk and head: frames start at their cranial ends (module docs).
-        place(Segment::Trunk, &down, [0.0, 0.0, trunk])?;
-        place(Segment::Head, &down, [0.0, 0.0, trunk + head])?;
-        let upper = self.length(Segment::UpperArm).unwrap_or(0.0);
-        let fore = self.length(Segment::Forearm).unwrap_or(0.0);
-        for side in [-1.0, 1.0] {
-            let y = side * half_width;
-            place(Segment::UpperArm, &down, [0.0, y, shoulder])?;
-            place(Segment::Forearm, &down, [0.0, y, shoulder - upper])?;
-            place(Segment::Hand, &down, [0.0, y, shoulder - upper - fore])?;
+        for (part, origin) in self.hat_parts() {
+            place(part, &down, origin)?;
         }
         let union = MassDistribution::combine(&parts);
         let parts_note = "union of head, trunk and both arms hanging";
