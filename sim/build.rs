@@ -27,6 +27,11 @@ fn main() {
     // (module name) → (model label, patient label, model): models with sub-models for
     // the aquatic scenarios, generated as they are (a sub-model keeps no parameters).
     let mut aquatic: BTreeMap<String, (String, String, description::Model)> = BTreeMap::new();
+    // (plant module) → (model label, patient label, model); (filter module) → system;
+    // the (plant, filter) pairs the standing scenarios run.
+    let mut standing: BTreeMap<String, (String, String, description::Model)> = BTreeMap::new();
+    let mut filters: BTreeMap<String, description::SystemModel> = BTreeMap::new();
+    let mut pairs: std::collections::BTreeSet<(String, Option<String>)> = Default::default();
     for file in &files {
         println!("cargo:rerun-if-changed={}", file.display());
         let loaded = match description::load_scenario(file) {
@@ -58,6 +63,30 @@ fn main() {
             ScenarioKind::Aquatic(_) => {
                 aquatic
                     .entry(format!("{module}_aquatic"))
+                    .or_insert_with(|| (model.source.clone(), patient_label, model));
+                continue;
+            }
+            ScenarioKind::Standing(st) => {
+                let filter = match &st.filter {
+                    None => None,
+                    Some(path) => {
+                        println!("cargo:rerun-if-changed={}", path.display());
+                        let system = match description::load_system(path) {
+                            Ok(s) => s,
+                            Err(e) => {
+                                eprintln!("{e}");
+                                std::process::exit(1);
+                            }
+                        };
+                        let name = format!("{}_filter", system.name);
+                        filters.insert(name.clone(), system);
+                        Some(name)
+                    }
+                };
+                let plant = format!("{module}_standing");
+                pairs.insert((plant.clone(), filter));
+                standing
+                    .entry(plant)
                     .or_insert_with(|| (model.source.clone(), patient_label, model));
                 continue;
             }
@@ -96,6 +125,7 @@ fn main() {
     }
     index.push_str("            _ => None,\n        }\n    };\n}\n");
     aquatic_plants(&out_dir, &mut index, aquatic);
+    standing_plants(&out_dir, &mut index, standing, filters, pairs);
     let index_path = Path::new(&out_dir).join("plants.rs");
     if let Err(e) = exodyn_codegen::generate::write_if_changed(&index_path, &index) {
         eprintln!("{e}");
@@ -178,6 +208,74 @@ fn aquatic_plants(
 /// Every inertial value of every link with mass a runtime parameter (the values the
 /// loader produced, in link frames), Jacobians of the push points, and the quantities a
 /// simulation needs.
+/// The standing-up plants (each model as it is) and filters, the table `STANDING`
+/// (module, model label, patient label, source and patient digests, filter module or
+/// ""), and `with_standing!`, which calls `$f::<P, S>(plant, filter, …)` for a pair (a
+/// run without a filter gets `S = ()`).
+fn standing_plants(
+    out_dir: &str,
+    index: &mut String,
+    plants: BTreeMap<String, (String, String, description::Model)>,
+    filters: BTreeMap<String, description::SystemModel>,
+    pairs: std::collections::BTreeSet<(String, Option<String>)>,
+) {
+    let allow = "#[allow(clippy::approx_constant, clippy::excessive_precision, clippy::too_many_arguments, clippy::unreadable_literal, missing_docs, reason = \"generated code\")]";
+    for (module, (model_label, patient_label, mut model)) in plants.clone() {
+        model.name = module.clone();
+        emit(out_dir, &module, &model);
+        index.push_str(&format!(
+            "/// `{model_label}` for `{patient_label}`, the standing-up plant.\n{allow}\npub mod {module} {{\n    include!(concat!(env!(\"OUT_DIR\"), \"/{module}.rs\"));\n}}\n"
+        ));
+    }
+    for (module, system) in &filters {
+        let generated = match exodyn_codegen::generate::generate_system(system, &Default::default())
+        {
+            Ok(g) => g,
+            Err(e) => {
+                eprintln!("{e}");
+                std::process::exit(1);
+            }
+        };
+        let path = Path::new(out_dir).join(format!("{module}.rs"));
+        if let Err(e) = exodyn_codegen::generate::write_if_changed(&path, &generated.code) {
+            eprintln!("{e}");
+            std::process::exit(1);
+        }
+        index.push_str(&format!(
+            "/// The filter `{}` ({}).\n{allow}\npub mod {module} {{\n    include!(concat!(env!(\"OUT_DIR\"), \"/{module}.rs\"));\n}}\nimpl crate::FilterSystem for {module}::System<f64> {{\n    fn period(&self) -> f64 {{\n        {module}::PERIOD\n    }}\n    fn set(&mut self, name: &str, value: f64) -> bool {{\n        match {module}::PARAMETER_NAMES.iter().position(|n| *n == name) {{\n            Some(i) => {{\n                self.p[i] = value;\n                true\n            }}\n            None => false,\n        }}\n    }}\n}}\n",
+            system.name, system.source
+        ));
+    }
+    index.push_str("/// The standing-up plants: (module, model label, patient label, source sha256, patient sha256).\npub const STANDING: &[(&str, &str, &str, &str, &str)] = &[\n");
+    for (module, (model_label, patient_label, model)) in &plants {
+        let source_sha = exodyn_codegen::text::sha256_hex(model.source_text.as_bytes());
+        let patient_sha = model
+            .patient
+            .as_ref()
+            .map_or(String::new(), |p| p.sha256.clone());
+        index.push_str(&format!("    ({module:?}, {model_label:?}, {patient_label:?}, {source_sha:?}, {patient_sha:?}),\n"));
+    }
+    index.push_str("];\n\n/// Calls `$f::<P, S>(P::new(), S::new(), $args…)` for the plant module `$plant` and the filter module `$filter` (`\"\"`: none, `S = ()`).\n#[macro_export]\nmacro_rules! with_standing {\n    ($plant:expr, $filter:expr, $f:ident ( $($arg:expr),* )) => {\n        match ($plant, $filter) {\n");
+    for (plant, filter) in &pairs {
+        let (name, ty, value) = match filter {
+            Some(f) => (
+                f.as_str(),
+                format!("$crate::plants::{f}::System<f64>"),
+                format!("$crate::plants::{f}::System::<f64>::new()"),
+            ),
+            None => (
+                "",
+                "$crate::standing::NoFilter".to_string(),
+                "$crate::standing::NoFilter".to_string(),
+            ),
+        };
+        index.push_str(&format!(
+            "            ({plant:?}, {name:?}) => Some($f::<$crate::plants::{plant}::Model<f64>, {ty}>($crate::plants::{plant}::Model::<f64>::new(), {value}, $($arg),*)),\n"
+        ));
+    }
+    index.push_str("            _ => None,\n        }\n    };\n}\n");
+}
+
 fn parametric(model: &mut description::Model, push_points: &[String]) {
     let mut symbolic = Vec::new();
     for (i, link) in model.links.iter().enumerate() {

@@ -41,7 +41,8 @@ struct ModelArgs {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Validate a model description, or a state-space system (`descriptions/systems/`).
+    /// Validate a model description, a state-space system (`descriptions/systems/`) or a
+    /// scenario (`descriptions/scenarios/`).
     Check(ModelArgs),
     /// Print the generated module, or write a standalone no_std crate into a directory.
     Generate {
@@ -309,19 +310,54 @@ fn load(a: &ModelArgs) -> Result<Loaded, Failure> {
     }
 }
 
-/// Whether a file reads as a state-space system description: top-level `states:` and no
-/// `links:`. Anything else — unreadable, not a regular file (a FIFO is read only once,
-/// by the model loader), over 16 MiB — is checked as a model.
-fn is_system_file(path: &std::path::Path) -> bool {
+/// What `check` reads a file as.
+#[derive(PartialEq)]
+enum FileKind {
+    Model,
+    System,
+    Scenario,
+}
+
+/// A state-space system has top-level `states:`, a scenario top-level `kind:` and
+/// `model:`, and neither has `links:`. Anything else — unreadable, not a regular file
+/// (a FIFO is read only once, by the model loader), over 16 MiB — is checked as a model.
+fn file_kind(path: &std::path::Path) -> FileKind {
     let regular = std::fs::metadata(path).is_ok_and(|m| m.is_file() && m.len() <= 16 << 20);
     if !regular {
-        return false;
+        return FileKind::Model;
     }
     let Ok(text) = std::fs::read_to_string(path) else {
-        return false;
+        return FileKind::Model;
     };
     let top = |key: &str| text.lines().any(|l| l.starts_with(key));
-    top("states:") && !top("links:")
+    if top("links:") {
+        FileKind::Model
+    } else if top("states:") {
+        FileKind::System
+    } else if top("kind:") && top("model:") {
+        FileKind::Scenario
+    } else {
+        FileKind::Model
+    }
+}
+
+fn check_scenario(a: &ModelArgs, out: &mut Out) -> Result<(), Failure> {
+    if a.patient.is_some() {
+        return Err(Failure::input(
+            "error: a scenario names its own patient: `--patient` is for link models",
+        ));
+    }
+    let loaded = description::load_scenario(&a.model).map_err(Failure::input)?;
+    let s = &loaded.scenario;
+    let kind = match &s.kind {
+        description::ScenarioKind::Balance(_) => "balance",
+        description::ScenarioKind::Aquatic(_) => "aquatic",
+        description::ScenarioKind::Standing(_) => "standing",
+    };
+    out.write(&format!(
+        "ok: scenario `{}` ({kind}) on `{}`: {} s at {} Hz\n",
+        s.name, loaded.loaded.model.name, s.duration, s.control_rate
+    ))
 }
 
 fn check_system(a: &ModelArgs, out: &mut Out) -> Result<(), Failure> {
@@ -351,8 +387,10 @@ fn check_system(a: &ModelArgs, out: &mut Out) -> Result<(), Failure> {
 }
 
 fn check(a: &ModelArgs, out: &mut Out) -> Result<(), Failure> {
-    if is_system_file(&a.model) {
-        return check_system(a, out);
+    match file_kind(&a.model) {
+        FileKind::System => return check_system(a, out),
+        FileKind::Scenario => return check_scenario(a, out),
+        FileKind::Model => {}
     }
     let model = load(a)?.model;
     let estimate = exodyn_codegen::mechanics::estimated_nodes(&model);

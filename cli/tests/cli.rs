@@ -45,13 +45,34 @@ fn check_reads_state_space_systems() {
     let out = exodyn(&["check", "descriptions/systems/pdrama.yaml"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let stdout = text(&out.stdout);
-    assert!(stdout.starts_with("ok: system `pdrama`: 7 states, 6 inputs, 9 measurements, 1 runtime parameter; f, f_jacobian, h, h_jacobian"), "{stdout}");
+    assert!(stdout.starts_with("ok: system `pdrama`: 7 states, 6 inputs, 9 measurements, 2 runtime parameters; f, f_jacobian, h, h_jacobian"), "{stdout}");
     let out = exodyn(&["check", "tests/fixtures/invalid_systems/unknown_name.yaml"]);
     assert_eq!(out.status.code(), Some(2));
     let stderr = text(&out.stderr);
     assert!(
         stderr.contains("unknown_name.yaml:10:26") && stderr.contains("unknown name `vv`"),
         "{stderr}"
+    );
+}
+
+#[test]
+fn check_reads_scenarios() {
+    let out = exodyn(&[
+        "check",
+        "descriptions/scenarios/kamnik_sc06_pdrama_vs_position.yaml",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout)
+        .starts_with("ok: scenario `kamnik_sc06_pdrama_vs_position` (standing) on `kamnik3`"));
+    let out = exodyn(&[
+        "check",
+        "tests/fixtures/invalid_scenarios/standing_bad_values.yaml",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("standing_bad_values.yaml:8:26"),
+        "{}",
+        text(&out.stderr)
     );
 }
 

@@ -221,6 +221,25 @@ pub type Snapshot = (f64, Vec<[(f64, f64); 2]>);
 /// # Errors
 /// The drawing backend's error, as text.
 pub fn segments(path: &Path, title: &str, frames: &[Snapshot]) -> Result<(), String> {
+    segments_with_arrows(path, title, frames, &[], &[])
+}
+
+/// A force arrow of a snapshot: its kind (an index into the kinds' legend), tail and
+/// head `(x, z)` (m).
+pub type Arrow = (usize, (f64, f64), (f64, f64));
+
+/// [`segments`] with force arrows: `arrows[k]` are snapshot `k`'s, drawn with
+/// arrowheads in the colour of their kind, each kind `(legend, colour)` in the legend.
+///
+/// # Errors
+/// The drawing backend's error, as text.
+pub fn segments_with_arrows(
+    path: &Path,
+    title: &str,
+    frames: &[Snapshot],
+    arrows: &[Vec<Arrow>],
+    kinds: &[(&str, RGBColor)],
+) -> Result<(), String> {
     let spacing = 0.8;
     let shifted: Vec<Snapshot> = frames
         .iter()
@@ -235,7 +254,21 @@ pub fn segments(path: &Path, title: &str, frames: &[Snapshot]) -> Result<(), Str
             )
         })
         .collect();
-    let all = shifted.iter().flat_map(|(_, s)| s.iter().flatten());
+    let shifted_arrows: Vec<Vec<Arrow>> = arrows
+        .iter()
+        .enumerate()
+        .map(|(k, list)| {
+            let dx = k as f64 * spacing;
+            list.iter()
+                .map(|&(kind, a, b)| (kind, (a.0 + dx, a.1), (b.0 + dx, b.1)))
+                .collect()
+        })
+        .collect();
+    let heads = shifted_arrows.iter().flatten().flat_map(|(_, a, b)| [a, b]);
+    let all = shifted
+        .iter()
+        .flat_map(|(_, s)| s.iter().flatten())
+        .chain(heads);
     let (mut x0, mut x1, mut z0, mut z1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -294,6 +327,39 @@ pub fn segments(path: &Path, title: &str, frames: &[Snapshot]) -> Result<(), Str
                 ("sans-serif", 13),
             )))
             .map_err(|e| e.to_string())?;
+    }
+    for list in &shifted_arrows {
+        for &(kind, a, b) in list {
+            let col = kinds.get(kind).map_or(BLACK, |k| k.1);
+            let (dx, dz) = (b.0 - a.0, b.1 - a.1);
+            let len = dx.hypot(dz);
+            if len < 1e-9 {
+                continue;
+            }
+            // Arrowhead: two strokes 25° off the shaft, 0.04 m long.
+            let (ux, uz) = (dx / len, dz / len);
+            let head = |angle: f64| {
+                let (s, c) = angle.sin_cos();
+                (
+                    b.0 - 0.04 * (ux * c - uz * s),
+                    b.1 - 0.04 * (ux * s + uz * c),
+                )
+            };
+            let style = col.stroke_width(2);
+            chart
+                .draw_series(LineSeries::new([a, b], style))
+                .map_err(|e| e.to_string())?;
+            chart
+                .draw_series(LineSeries::new([head(0.44), b, head(-0.44)], style))
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    for &(label, col) in kinds {
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+            .map_err(|e| e.to_string())?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
     }
     for (k, label) in [(0, "first"), (n.saturating_sub(1), "last")] {
         if n == 0 || (k == 0 && label == "last" && n == 1) {

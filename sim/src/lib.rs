@@ -17,6 +17,7 @@ pub mod aquatic;
 pub mod balance;
 pub mod figures;
 pub mod report;
+pub mod standing;
 pub mod sweep;
 
 /// The compiled plants of the shipped scenarios.
@@ -201,6 +202,7 @@ pub fn run_scenario(path: &Path, out: &Path, progress: bool) -> Result<Finished,
     let b = match &loaded.scenario.kind {
         ScenarioKind::Balance(b) => b,
         ScenarioKind::Aquatic(a) => return write_aquatic(&loaded, a, out),
+        ScenarioKind::Standing(s) => return write_standing(&loaded, s, out),
     };
     let (runs, joints) = simulate(&loaded, progress)?;
     let joints: Vec<&str> = joints.iter().map(String::as_str).collect();
@@ -229,6 +231,47 @@ pub fn run_scenario(path: &Path, out: &Path, progress: bool) -> Result<Finished,
     })
 }
 
+/// The module of `table` (module, model label, patient label, source and patient
+/// digests) compiled for `model` and its patient, or why there is none.
+fn compiled(
+    table: &'static [(
+        &'static str,
+        &'static str,
+        &'static str,
+        &'static str,
+        &'static str,
+    )],
+    model: &description::Model,
+    what: &str,
+) -> Result<&'static str, SimError> {
+    let patient = model
+        .patient
+        .as_ref()
+        .map_or(String::new(), |p| p.source.clone());
+    let found = table
+        .iter()
+        .find(|(_, m, p, _, _)| *m == model.source && *p == patient);
+    let Some((module, _, _, source_sha, patient_sha)) = found else {
+        return Err(SimError::NotCompiled(format!(
+            "the simulator has no compiled {what} of {} for {}; scenarios in descriptions/scenarios/ are compiled in when the simulator is built: add the scenario there and rebuild",
+            one_line(&model.source),
+            if patient.is_empty() { "no patient".to_string() } else { one_line(&patient).into_owned() },
+        )));
+    };
+    let current = exodyn_codegen::text::sha256_hex(model.source_text.as_bytes());
+    let current_patient = model
+        .patient
+        .as_ref()
+        .map_or(String::new(), |p| p.sha256.clone());
+    if *source_sha != current || *patient_sha != current_patient {
+        return Err(SimError::NotCompiled(format!(
+            "{} or its patient changed since the simulator was built; rebuild it (`cargo build --release`)",
+            one_line(&model.source)
+        )));
+    }
+    Ok(module)
+}
+
 /// The runs of an aquatic scenario (one per drag law), computed but not written.
 ///
 /// # Errors
@@ -238,33 +281,7 @@ pub fn simulate_aquatic(loaded: &LoadedScenario) -> Result<Vec<aquatic::AquaticR
         return Err(SimError::WrongKind("aquatic"));
     };
     let model = &loaded.loaded.model;
-    let patient = model
-        .patient
-        .as_ref()
-        .map_or(String::new(), |p| p.source.clone());
-    let found = plants::AQUATIC
-        .iter()
-        .find(|(_, m, p, _, _)| *m == model.source && *p == patient);
-    let Some((module, _, _, source_sha, patient_sha)) = found else {
-        return Err(SimError::NotCompiled(format!(
-            "the simulator has no compiled aquatic model of {} for {}; scenarios in descriptions/scenarios/ are compiled in when the simulator is built: add the scenario there and rebuild",
-            one_line(&model.source),
-            if patient.is_empty() { "no patient".to_string() } else { one_line(&patient).into_owned() },
-        )));
-    };
-    let current = exodyn_codegen::text::sha256_hex(model.source_text.as_bytes());
-    if *source_sha != current
-        || *patient_sha
-            != model
-                .patient
-                .as_ref()
-                .map_or(String::new(), |p| p.sha256.clone())
-    {
-        return Err(SimError::NotCompiled(format!(
-            "{} or its patient changed since the simulator was built; rebuild it (`cargo build --release`)",
-            one_line(&model.source)
-        )));
-    }
+    let module = compiled(plants::AQUATIC, model, "aquatic model")?;
     // Each leg's full coordinates (hip, knee, ankle), from its swing sub-model.
     let leg = |name: &str| -> Option<[usize; 3]> {
         let spec = model
@@ -290,7 +307,7 @@ pub fn simulate_aquatic(loaded: &LoadedScenario) -> Result<Vec<aquatic::AquaticR
     let g = model.gravity.iter().map(|x| x * x).sum::<f64>().sqrt();
     let weight = model.links.iter().map(|k| k.inertial.mass).sum::<f64>() * g;
     let scenario = &loaded.scenario;
-    with_aquatic!(*module, run_aquatic(scenario, a, model, [l, r], weight))
+    with_aquatic!(module, run_aquatic(scenario, a, model, [l, r], weight))
         .ok_or_else(|| SimError::NotCompiled(format!("the legs of `{module}` do not assemble")))
 }
 
@@ -322,6 +339,126 @@ where
     aquatic::run_all::<L, R, F, N>(scenario, a, left, right, &body)
 }
 
+/// The runs of a standing scenario (one per support and scaling factor, in parallel)
+/// and the body they ran on, computed but not written.
+///
+/// # Errors
+/// [`SimError`] when the scenario is not a standing one or its plant or filter is not
+/// compiled.
+pub fn simulate_standing(
+    loaded: &LoadedScenario,
+) -> Result<(Vec<standing::StandingRun>, standing::body::Body), SimError> {
+    let ScenarioKind::Standing(st) = &loaded.scenario.kind else {
+        return Err(SimError::WrongKind("standing"));
+    };
+    let model = &loaded.loaded.model;
+    let module = compiled(plants::STANDING, model, "standing-up plant")?;
+    let body = standing::body::Body::new(model, st.passive).ok_or_else(|| {
+        SimError::NotCompiled(
+            "the model is not a three-link chain with shoulders on its last link".into(),
+        )
+    })?;
+    let filter = st
+        .filter_name
+        .as_ref()
+        .map_or(String::new(), |n| format!("{n}_filter"));
+    let scenario = &loaded.scenario;
+    let runs = with_standing!(module, filter.as_str(), run_standing(scenario, st, &body))
+        .ok_or_else(|| {
+            SimError::NotCompiled(format!(
+                "no compiled pair of plant `{module}` and filter `{filter}`; rebuild the simulator"
+            ))
+        })??;
+    Ok((runs, body))
+}
+
+fn run_standing<P, S>(
+    plant: P,
+    mut filter: S,
+    scenario: &description::Scenario,
+    st: &description::Standing,
+    body: &standing::body::Body,
+) -> Result<Vec<standing::StandingRun>, SimError>
+where
+    P: exodyn_runtime::RigidBodyDynamics<3, Real = f64> + Sync,
+    S: exodyn_runtime::estimate::EkfModel<7, 9, 6, Real = f64> + Sync + FilterSystem,
+{
+    if st.filter.is_some() && (filter.period() * scenario.control_rate - 1.0).abs() > 1e-9 {
+        return Err(SimError::NotCompiled(format!(
+            "the filter's period is {} s but the scenario's control rate is {} Hz: the filter runs once per control period",
+            filter.period(),
+            scenario.control_rate
+        )));
+    }
+    if st.filter.is_some() && !filter.set("force_rows", if st.force_rows_s34 { 1.0 } else { 0.0 }) {
+        return Err(SimError::NotCompiled(
+            "the filter has no runtime parameter `force_rows`".into(),
+        ));
+    }
+    use rayon::prelude::*;
+    Ok(st
+        .runs()
+        .par_iter()
+        .map(|&(support, scaling)| {
+            standing::run(scenario, st, body, &plant, &filter, support, scaling)
+        })
+        .collect())
+}
+
+/// What the simulator needs of a generated filter besides its functions.
+pub trait FilterSystem {
+    /// The period it was generated for (s).
+    fn period(&self) -> f64;
+    /// Sets the runtime parameter `name`; false when it has none of that name.
+    fn set(&mut self, name: &str, value: f64) -> bool;
+}
+
+impl FilterSystem for standing::NoFilter {
+    fn period(&self) -> f64 {
+        f64::NAN
+    }
+    fn set(&mut self, _name: &str, _value: f64) -> bool {
+        false
+    }
+}
+
+/// Runs a standing scenario and writes its outputs into `out`, all or nothing.
+fn write_standing(
+    loaded: &LoadedScenario,
+    st: &description::Standing,
+    out: &Path,
+) -> Result<Finished, SimError> {
+    let (runs, body) = simulate_standing(loaded)?;
+    let scenario = &loaded.scenario;
+    let summary = standing::output::markdown(scenario, st, &runs);
+    let mut files: Vec<(String, Vec<u8>)> = runs
+        .iter()
+        .map(|r| {
+            (
+                format!("runs/{}.csv", r.label),
+                standing::output::csv(r).into_bytes(),
+            )
+        })
+        .collect();
+    files.push((
+        "summary.json".into(),
+        standing::output::json(scenario, st, &runs).into_bytes(),
+    ));
+    files.push(("summary.md".into(), summary.clone().into_bytes()));
+    let written = write_all(out, &files, |dir| {
+        in_figures_dir(dir, |d| {
+            standing::output::draw(scenario, st, &body, &runs, d)
+        })
+    })?;
+    Ok(Finished {
+        runs: runs.len(),
+        stable: runs.iter().filter(|r| r.findings.stood).count(),
+        summary: summary.clone(),
+        reports: summary,
+        files: written,
+    })
+}
+
 /// Runs an aquatic scenario and writes its outputs into `out`, all or nothing.
 fn write_aquatic(
     loaded: &LoadedScenario,
@@ -346,14 +483,7 @@ fn write_aquatic(
     ));
     files.push(("summary.md".into(), summary.clone().into_bytes()));
     let written = write_all(out, &files, |dir| {
-        std::fs::create_dir_all(dir).map_err(|e| SimError::Output {
-            path: dir.to_path_buf(),
-            reason: e.to_string(),
-        })?;
-        aquatic::output::draw(scenario, a, &runs, dir).map_err(|reason| SimError::Output {
-            path: dir.to_path_buf(),
-            reason,
-        })
+        in_figures_dir(dir, |d| aquatic::output::draw(scenario, a, &runs, d))
     })?;
     Ok(Finished {
         runs: runs.len(),
@@ -362,6 +492,20 @@ fn write_aquatic(
         reports: summary,
         files: written,
     })
+}
+
+/// Creates the figures directory `dir` and draws into it, the drawing's error as the
+/// directory's.
+fn in_figures_dir(
+    dir: &Path,
+    draw: impl FnOnce(&Path) -> Result<Vec<String>, String>,
+) -> Result<Vec<String>, SimError> {
+    let fail = |reason: String| SimError::Output {
+        path: dir.to_path_buf(),
+        reason,
+    };
+    std::fs::create_dir_all(dir).map_err(|e| fail(e.to_string()))?;
+    draw(dir).map_err(fail)
 }
 
 /// Writes `files` and the figures `draw` makes in a `figures/` directory into a staging

@@ -135,6 +135,13 @@ fn every_invalid_system_is_rejected_with_a_reviewed_message() {
         "invalid_systems",
         "fixtures/invalid_systems",
         "invalid_systems__",
-        |label, text| exodyn_codegen::description::parse_system(label, text).map(|_| ()),
+        |label, text| {
+            exodyn_codegen::description::parse_system_in(
+                label,
+                text,
+                Path::new("fixtures/invalid_systems"),
+            )
+            .map(|_| ())
+        },
     );
 }

@@ -13,11 +13,45 @@ use exodyn_codegen::symbolic::{Bindings, EvalOptions};
 use exodyn_generated::pdrama;
 use exodyn_runtime::estimate::{Ekf, EkfModel};
 
-const MASS: f64 = 50.8;
-const INERTIA: f64 = 2.35;
 const G: f64 = 9.81;
-const HIP: (f64, f64) = (0.0, -0.26);
-const SHOULDER: (f64, f64) = (0.0, 0.24);
+
+/// Subject MT's HAT as the link model has it, read here from the model's inertial data
+/// (not through the system file's references): mass, inertia about y, and the hip and
+/// shoulder from the HAT's COM in (forward, up).
+struct Hat {
+    mass: f64,
+    inertia: f64,
+    hip: (f64, f64),
+    shoulder: (f64, f64),
+}
+
+fn hat() -> &'static Hat {
+    static HAT: std::sync::OnceLock<Hat> = std::sync::OnceLock::new();
+    HAT.get_or_init(|| {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let m = exodyn_codegen::load(&root.join("descriptions/models/kamnik3.yaml"), None)
+            .expect("kamnik3 loads")
+            .model;
+        let link = m
+            .links
+            .iter()
+            .find(|l| l.name == "hat")
+            .expect("a hat link");
+        let frame = m
+            .frames
+            .iter()
+            .find(|f| f.name == "shoulders")
+            .expect("shoulders");
+        let c = link.inertial.com;
+        let s = frame.offset.translation;
+        Hat {
+            mass: link.inertial.mass,
+            inertia: link.inertial.inertia[1][1],
+            hip: (-c[0], -c[2]),
+            shoulder: (s[0] - c[0], s[2] - c[2]),
+        }
+    })
+}
 
 /// The moment about x of a load at a HAT-frame point (SEEDS S33's M_P).
 fn moment((ry, rz): (f64, f64), phi: f64, fy: f64, fz: f64) -> f64 {
@@ -70,7 +104,7 @@ fn pdrama_rows_are_kamniks_equations_as_seeds_prints_them() {
         let [phi, phi_d, phi_dd, a_y, a_z, fy_r, fz_r] = x;
         let [fy_h, fz_h, fy_s, fz_s, mx_h, mx_s] = u;
         let (c, s) = (phi.cos(), phi.sin());
-        let ((ryh, rzh), (rys, rzs), (ryr, rzr)) = (HIP, SHOULDER, HIP);
+        let ((ryh, rzh), (rys, rzs), (ryr, rzr)) = (hat().hip, hat().shoulder, hat().hip);
         // Eq. 14's left-hand side, written out as printed (S33).
         let eq14 = mx_h + mx_s - rzh * c * fy_h + ryh * c * fz_h - ryh * s * fy_h - rzh * s * fz_h
             + rys * c * fz_s
@@ -86,14 +120,14 @@ fn pdrama_rows_are_kamniks_equations_as_seeds_prints_them() {
         let expected_f = [
             phi + dt * phi_d + 0.5 * dt * dt * phi_dd,
             phi_d + dt * phi_dd,
-            eq14 / INERTIA,
-            (fy_h + fy_s + fy_r) / MASS,
-            (fz_h + fz_r + fz_s - G * MASS) / MASS,
-            MASS * a_y - fy_h - fy_s,
-            MASS * G + MASS * a_z - fz_h - fz_s,
+            eq14 / hat().inertia,
+            (fy_h + fy_s + fy_r) / hat().mass,
+            (fz_h + fz_r + fz_s - G * hat().mass) / hat().mass,
+            hat().mass * a_y - fy_h - fy_s,
+            hat().mass * G + hat().mass * a_z - fz_h - fz_s,
         ];
         // h₈ as printed in S35, h₉ with −m_x,sh in place of −m_x,hip.
-        let h8 = INERTIA * phi_dd + rzh * c * fy_h - ryh * c * fz_h + rzr * c * fy_r
+        let h8 = hat().inertia * phi_dd + rzh * c * fy_h - ryh * c * fz_h + rzr * c * fy_r
             - ryr * c * fz_r
             - mx_h
             - c * fz_s * rys
@@ -109,10 +143,10 @@ fn pdrama_rows_are_kamniks_equations_as_seeds_prints_them() {
             phi_d,
             a_y * c + a_z * s,
             -a_y * s + a_z * c,
-            a_y * MASS - fy_r - fy_h,
-            MASS * G + a_z * MASS - fz_r - fz_h,
-            a_y * MASS - fy_s - fy_r,
-            MASS * G + a_z * MASS - fz_s - fz_r,
+            a_y * hat().mass - fy_r - fy_h,
+            hat().mass * G + a_z * hat().mass - fz_r - fz_h,
+            a_y * hat().mass - fy_s - fy_r,
+            hat().mass * G + a_z * hat().mass - fz_s - fz_r,
             h8,
             h9,
         ];
@@ -126,15 +160,22 @@ fn pdrama_rows_are_kamniks_equations_as_seeds_prints_them() {
         // The moment helper is eq. 14's compact form.
         let compact = mx_h
             + mx_s
-            + moment(HIP, phi, fy_h, fz_h)
-            + moment(SHOULDER, phi, fy_s, fz_s)
-            + moment(HIP, phi, fy_r, fz_r);
+            + moment(hat().hip, phi, fy_h, fz_h)
+            + moment(hat().shoulder, phi, fy_s, fz_s)
+            + moment(hat().hip, phi, fy_r, fz_r);
         assert!((compact - eq14).abs() < 1e-9 * (1.0 + eq14.abs()));
         // The literal rows (f₁ = φ, f₂ = φ̇) are one parameter away.
         let mut literal = pdrama::System::<f64>::new();
-        literal.p = [0.0];
+        literal.p = [0.0, 1.0];
         let fl = literal.f(&x, &u);
         assert_eq!((fl[0], fl[1]), (phi, phi_d));
+        // The random-walk force rows (ours) hold the force; the other rows do not move.
+        let mut walk = pdrama::System::<f64>::new();
+        walk.p = [1.0, 0.0];
+        let fw = walk.f(&x, &u);
+        let fs = pdrama::System::<f64>::new().f(&x, &u);
+        assert_eq!((fw[5], fw[6]), (x[5], x[6]));
+        assert_eq!(fw[..5], fs[..5]);
     }
     assert_eq!(pdrama::SIZES, (7, 9, 6));
     assert_eq!(pdrama::MEASUREMENT_NAMES[7], "m_x_sh");
@@ -242,15 +283,15 @@ fn the_pdrama_filter_recovers_a_known_robot_force() {
         let (a_y, a_z) = (-0.3 * (2.0 * t).sin(), 0.8 * (1.5 * t).cos());
         let (fy_s, fz_s) = (20.0 * t.sin(), 150.0 + 30.0 * (3.0 * t).cos());
         let (fy_h, fz_h) = (
-            MASS * a_y - fy_s - robot[0],
-            MASS * (a_z + G) - fz_s - robot[1],
+            hat().mass * a_y - fy_s - robot[0],
+            hat().mass * (a_z + G) - fz_s - robot[1],
         );
         let mx_s = 5.0 * t.cos();
-        let mx_h = INERTIA * phi_dd
+        let mx_h = hat().inertia * phi_dd
             - mx_s
-            - moment(HIP, phi, fy_h, fz_h)
-            - moment(SHOULDER, phi, fy_s, fz_s)
-            - moment(HIP, phi, robot[0], robot[1]);
+            - moment(hat().hip, phi, fy_h, fz_h)
+            - moment(hat().shoulder, phi, fy_s, fz_s)
+            - moment(hat().hip, phi, robot[0], robot[1]);
         let truth = [phi, phi_d, phi_dd, a_y, a_z, robot[0], robot[1]];
         let u = [fy_h, fz_h, fy_s, fz_s, mx_h, mx_s];
         // The filter's h at the truth reproduces the measured loads exactly.

@@ -174,10 +174,13 @@ pub use model::{
 pub use patient::{load_patient, parse_patient, PatientSource};
 pub use scenario::{
     load_scenario, parse_scenario, ActuatorSpec, Aquatic, Balance, Direction, DragLaw, Limits,
-    LoadedScenario, Motion, PelvisSpec, Push, SaturationSpec, Scenario, ScenarioKind, Sweep,
-    AQUATIC_FIGURE_KINDS, AQUATIC_SUB_MODELS, FIGURE_KINDS,
+    LoadedScenario, Motion, Noise, Passive, PelvisSpec, Push, SaturationSpec, Scenario,
+    ScenarioKind, Standing, Support, Sweep, AQUATIC_FIGURE_KINDS, AQUATIC_SUB_MODELS, DEFAULT_Q,
+    FIGURE_KINDS, PDRAMA_LAYOUT, STANDING_FIGURE_KINDS,
 };
-pub use system::{load_system, parse_system, Discretisation, SystemModel};
+pub use system::{
+    load_system, parse_system, parse_system_in, Discretisation, LinkModelRef, SystemModel,
+};
 pub use validate::{SegmentUse, Side};
 
 pub use crate::anthropometry::MassDistribution;

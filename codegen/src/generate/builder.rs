@@ -188,6 +188,12 @@ impl Builder {
                 }
                 match description::load_system(&path) {
                     Ok(mut system) => {
+                        if let (true, Some(l)) = (self.cargo, &system.link_model) {
+                            println!("cargo:rerun-if-changed={}", l.path.display());
+                            if let Some(p) = &l.patient_path {
+                                println!("cargo:rerun-if-changed={}", p.display());
+                            }
+                        }
                         if let Some(rel) = self
                             .source_root
                             .as_ref()

@@ -258,6 +258,12 @@ pub fn generate_system(
     };
     let mut file = RustFile::new(&s.source, s.source_text.as_bytes())
         .real_trait(&format!("{}::Real", options.runtime));
+    if let Some(l) = &s.link_model {
+        file = file.also_from("link model", &l.source, &l.sha256);
+        if let Some(p) = &l.patient {
+            file = file.also_from("patient", &p.source, &p.sha256);
+        }
+    }
     let runtime_path: syn::Path = syn::parse_str(&options.runtime).map_err(|e| {
         GenerateError::Emit(EmitError::InvalidName {
             what: "runtime crate path".into(),

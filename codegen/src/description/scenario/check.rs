@@ -20,6 +20,8 @@ pub(super) struct ScenarioChecker<'a> {
     pub(super) at_key: &'a dyn Fn(&str, String) -> Diagnostic,
     pub(super) diags: Vec<Diagnostic>,
     pub(super) model: &'a Model,
+    /// The scenario file's directory (other files are named relative to it).
+    pub(super) base: &'a std::path::Path,
 }
 
 impl ScenarioChecker<'_> {
@@ -192,46 +194,57 @@ impl ScenarioChecker<'_> {
             "output rate",
             "Hz",
         );
-        let kind = match (f.kind.as_str(), &f.balance, &f.aquatic) {
-            ("balance", Some(b), None) => self.balance(b).map(ScenarioKind::Balance),
-            ("aquatic", None, Some(a)) => self
-                .aquatic(a, duration.unwrap_or(0.0))
-                .map(ScenarioKind::Aquatic),
-            ("balance", None, _) => {
-                self.error(
-                    "kind",
-                    "a balance scenario needs a `balance:` section",
-                    "expected `balance:` with the controller, push and sweep",
-                );
-                None
-            }
-            ("aquatic", _, None) => {
-                self.error(
-                    "kind",
-                    "an aquatic scenario needs an `aquatic:` section",
-                    "expected `aquatic:` with the motion, immersion and drag laws",
-                );
-                None
-            }
-            ("balance", _, Some(_)) | ("aquatic", Some(_), _) => {
+        let sections = [
+            ("balance", f.balance.is_some()),
+            ("aquatic", f.aquatic.is_some()),
+            ("standing", f.standing.is_some()),
+        ];
+        let given: Vec<&str> = sections.iter().filter(|s| s.1).map(|s| s.0).collect();
+        let kind = if !sections.iter().any(|s| s.0 == f.kind) {
+            self.error(
+                "kind",
+                format!(
+                    "unknown scenario kind `{}`",
+                    crate::text::bounded(&f.kind, 40)
+                ),
+                "expected `balance`, `aquatic` or `standing`",
+            );
+            None
+        } else if given != [f.kind.as_str()] {
+            if given.contains(&f.kind.as_str()) {
                 self.error(
                     "kind",
                     format!("a {} scenario has one section", f.kind),
                     format!("expected only the `{}:` section", f.kind),
                 );
-                None
-            }
-            (other, _, _) => {
+            } else {
+                let what = match f.kind.as_str() {
+                    "balance" => "the controller, push and sweep",
+                    "aquatic" => "the motion, immersion and drag laws",
+                    _ => "the supports, postures, rise and arm gains",
+                };
+                let article = if f.kind == "aquatic" { "an" } else { "a" };
                 self.error(
                     "kind",
                     format!(
-                        "unknown scenario kind `{}`",
-                        crate::text::bounded(other, 40)
+                        "{article} {} scenario needs a `{}:` section",
+                        f.kind, f.kind
                     ),
-                    "expected `balance` or `aquatic`",
+                    format!("expected `{}:` with {what}", f.kind),
                 );
-                None
             }
+            None
+        } else if let Some(b) = &f.balance {
+            self.balance(b).map(ScenarioKind::Balance)
+        } else if let Some(a) = &f.aquatic {
+            self.aquatic(a, duration.unwrap_or(0.0))
+                .map(ScenarioKind::Aquatic)
+        } else if let Some(s) = &f.standing {
+            let base = self.base;
+            self.standing(s, duration.unwrap_or(0.0), base)
+                .map(ScenarioKind::Standing)
+        } else {
+            None
         };
         if let (Some(ScenarioKind::Balance(b)), Some(d), Some(c), Some(s), Some(o)) =
             (&kind, duration, control_rate, substeps, output_rate)
@@ -246,10 +259,18 @@ impl ScenarioChecker<'_> {
                 self.error_at_key("duration", "the scenario asks for too much simulation", format!("expected at most {MAX_PLANT_STEPS:.0e} ticks and {MAX_SAMPLES:.0e} samples over its runs"));
             }
         }
-        let allowed: &[&str] = if f.kind == "aquatic" {
-            &super::AQUATIC_FIGURE_KINDS
-        } else {
-            &FIGURE_KINDS
+        if let (Some(ScenarioKind::Standing(st)), Some(d), Some(c), Some(s), Some(o)) =
+            (&kind, duration, control_rate, substeps, output_rate)
+        {
+            let runs = st.runs().len() as f64;
+            if runs * d * c * s > MAX_PLANT_STEPS || runs * d * o > MAX_SAMPLES {
+                self.error_at_key("duration", "the scenario asks for too much simulation", format!("expected at most {MAX_PLANT_STEPS:.0e} plant steps and {MAX_SAMPLES:.0e} samples over its runs"));
+            }
+        }
+        let allowed: &[&str] = match f.kind.as_str() {
+            "aquatic" => &super::AQUATIC_FIGURE_KINDS,
+            "standing" => &super::STANDING_FIGURE_KINDS,
+            _ => &FIGURE_KINDS,
         };
         let mut figures = BTreeMap::new();
         for (k, v) in f.figures.iter().flatten() {

@@ -22,6 +22,7 @@ pub(super) struct ScenarioFile {
     pub(super) figures: Option<BTreeMap<String, String>>,
     pub(super) balance: Option<BalanceDesc>,
     pub(super) aquatic: Option<super::aquatic::AquaticDesc>,
+    pub(super) standing: Option<super::standing::StandingDesc>,
 }
 
 #[derive(Debug, Deserialize)]

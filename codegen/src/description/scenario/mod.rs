@@ -47,6 +47,7 @@ mod aquatic;
 mod check;
 mod file;
 mod push;
+mod standing;
 mod sweep;
 
 use super::diagnostic::{Diagnostic, Diagnostics};
@@ -57,6 +58,9 @@ pub use aquatic::{
 };
 use check::ScenarioChecker;
 use file::ScenarioFile;
+pub use standing::{
+    Noise, Passive, Standing, Support, DEFAULT_Q, PDRAMA_LAYOUT, STANDING_FIGURE_KINDS,
+};
 
 /// Most runs a scenario may sweep.
 pub const MAX_RUNS: usize = 10_000;
@@ -111,6 +115,8 @@ pub enum ScenarioKind {
     Balance(Balance),
     /// Aquatic-therapy emulation (Kong et al. 2010).
     Aquatic(Aquatic),
+    /// Patient-driven standing-up (Kamnik & Bajd 2007).
+    Standing(Standing),
 }
 
 /// A balance-control experiment.
@@ -319,6 +325,7 @@ pub fn parse_scenario(
         at_key: &at_key,
         diags: Vec::new(),
         model: &loaded.model,
+        base,
     };
     let scenario = c.scenario(&file, source, model_path, patient_path);
     let mut diags = c.diags;

@@ -24,12 +24,15 @@
 //! measurement:                 # one formula per measurement
 //!   gyro: phi_d
 //! input_jacobian: false        # also emit ∂f/∂u
+//! link_model: { model: ../models/kamnik3.yaml }   # optional: parameters may then name
+//!                              # its constants, `m_hat: hat.mass` (`link.rs`)
 //! ```
 //!
 //! Formulas (`formula.rs`): `+ - * / ^`, unary minus, parentheses, `sin cos tan atan2
 //! sqrt exp tanh abs`, numbers, and the names above plus `dt` and `pi`.
 
 pub mod formula;
+pub mod link;
 
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -78,6 +81,33 @@ pub struct SystemModel {
     pub measurement: Vec<Formula>,
     /// Whether `∂f/∂u` is generated too.
     pub input_jacobian: bool,
+    /// The link model the parameters were read from, if any.
+    pub link_model: Option<LinkModelRef>,
+}
+
+/// The link model (and patient) a system's parameters come from, for the generated
+/// header and for build scripts' `rerun-if-changed`.
+#[derive(Clone, Debug)]
+pub struct LinkModelRef {
+    /// The model file, as labelled.
+    pub source: String,
+    /// SHA-256 of the model file, hex.
+    pub sha256: String,
+    /// The model file, as a path to open.
+    pub path: std::path::PathBuf,
+    /// The patient, when the model takes one.
+    pub patient: Option<super::PatientRef>,
+    /// The patient file, as a path to open.
+    pub patient_path: Option<std::path::PathBuf>,
+    /// Each parameter read from the model: (name, reference as written).
+    pub references: Vec<(String, String)>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LinkModelDesc {
+    model: String,
+    patient: Option<String>,
 }
 
 /// Names a formula may use besides the system's own.
@@ -99,6 +129,7 @@ struct SystemFile {
     dynamics: serde_yaml::Mapping,
     measurement: serde_yaml::Mapping,
     input_jacobian: Option<bool>,
+    link_model: Option<LinkModelDesc>,
 }
 
 /// Reads the system description at `path`.
@@ -108,16 +139,26 @@ struct SystemFile {
 pub fn load_system(path: &Path) -> Result<SystemModel, Diagnostics> {
     let label = path.display().to_string();
     let text = super::read(path, "system")?;
-    let mut system = parse_system(&label, &text)?;
+    let base = path.parent().unwrap_or(Path::new(""));
+    let mut system = parse_system_in(&label, &text, base)?;
     system.source = super::project_label(path);
     Ok(system)
 }
 
-/// [`load_system`] on text already read, labelled `source`.
+/// [`load_system`] on text already read, labelled `source` (a `link_model:` is read
+/// relative to the working directory).
 ///
 /// # Errors
 /// As [`load_system`].
 pub fn parse_system(source: &str, text: &str) -> Result<SystemModel, Diagnostics> {
+    parse_system_in(source, text, Path::new(""))
+}
+
+/// [`parse_system`] with `base` resolving the `link_model:` paths.
+///
+/// # Errors
+/// As [`load_system`].
+pub fn parse_system_in(source: &str, text: &str, base: &Path) -> Result<SystemModel, Diagnostics> {
     let text = super::without_bom(text);
     super::nesting_guard(source, text)?;
     if let Err(e) = serde_yaml::from_str::<serde::de::IgnoredAny>(text) {
@@ -138,7 +179,36 @@ pub fn parse_system(source: &str, text: &str) -> Result<SystemModel, Diagnostics
         lines: &lines,
         diags: Vec::new(),
     };
-    let system = c.system(&file, text);
+    // The link model first: the parameters may read it.
+    let linked = match &file.link_model {
+        None => None,
+        Some(l) => {
+            let model_path = super::tidy(&base.join(&l.model));
+            let patient_path = l.patient.as_ref().map(|p| super::tidy(&base.join(p)));
+            match super::load(&model_path, patient_path.as_deref()) {
+                Ok(loaded) => Some((loaded, model_path)),
+                Err(Diagnostics(d)) => {
+                    let first = d.iter().find(|x| x.is_error()).map_or_else(
+                        || "it has errors".to_string(),
+                        |x| {
+                            if x.line == 0 {
+                                x.label.clone().unwrap_or_else(|| x.message.clone())
+                            } else {
+                                format!("{}:{}:{}: {}", x.file, x.line, x.column, x.message)
+                            }
+                        },
+                    );
+                    c.error(
+                        "link_model.model",
+                        format!("the link model cannot be read: {}", crate::text::bounded(&first, 200)),
+                        format!("{}: `model:` and `patient:` are relative to the system file's directory", model_path.display()),
+                    );
+                    return Err(Diagnostics(c.diags));
+                }
+            }
+        }
+    };
+    let system = c.system(&file, text, linked);
     let mut diags = c.diags;
     diags.sort_by_key(|d| (d.line, d.column));
     match system {
@@ -373,7 +443,12 @@ impl Checker<'_> {
         out.into_iter().collect()
     }
 
-    fn system(&mut self, f: &SystemFile, text: &str) -> Option<SystemModel> {
+    fn system(
+        &mut self,
+        f: &SystemFile,
+        text: &str,
+        linked: Option<(super::Loaded, std::path::PathBuf)>,
+    ) -> Option<SystemModel> {
         let mut ok = true;
         if !crate::text::is_identifier(&f.name)
             || crate::text::is_keyword(&f.name)
@@ -447,6 +522,7 @@ impl Checker<'_> {
         let runtime: Vec<String> = f.runtime_parameters.clone().unwrap_or_default();
         let mut parameters = Vec::new();
         let mut names = Vec::new();
+        let mut references = Vec::new();
         for (k, v) in f.parameters.iter().flatten() {
             let Some(key) = k.as_str() else {
                 self.error(
@@ -458,14 +534,37 @@ impl Checker<'_> {
                 continue;
             };
             names.push(key.to_string());
-            let value = v.as_f64().filter(|x| x.is_finite() && x.abs() <= 1e9);
-            match value {
+            let path = format!("parameters.{key}");
+            let value = match (v, &linked) {
+                (serde_yaml::Value::String(r), Some((l, _))) => match link::resolve(&l.model, r) {
+                    Ok((_, x)) => {
+                        references.push((key.to_string(), r.trim().to_string()));
+                        Some(x)
+                    }
+                    Err(why) => {
+                        self.error(&path, "not a quantity of the link model", why);
+                        ok = false;
+                        continue;
+                    }
+                },
+                (serde_yaml::Value::String(_), None) => {
+                    self.error(
+                        &path,
+                        "a reference without a link model",
+                        "expected a number, or `link_model:` naming the model this reference reads",
+                    );
+                    ok = false;
+                    continue;
+                }
+                _ => v.as_f64(),
+            };
+            match value.filter(|x| x.is_finite() && x.abs() <= 1e9) {
                 Some(x) => {
                     parameters.push((key.to_string(), x, runtime.contains(&key.to_string())))
                 }
                 None => {
                     self.error(
-                        &format!("parameters.{key}"),
+                        &path,
                         "not a number",
                         "expected a finite number of at most 1e9 in size",
                     );
@@ -598,6 +697,14 @@ impl Checker<'_> {
             dynamics,
             measurement,
             input_jacobian: f.input_jacobian.unwrap_or(false),
+            link_model: linked.map(|(l, path)| LinkModelRef {
+                source: l.model.source.clone(),
+                sha256: crate::text::sha256_hex(l.model.source_text.as_bytes()),
+                path,
+                patient: l.model.patient.clone(),
+                patient_path: l.patient_file.clone(),
+                references,
+            }),
         })
     }
 }
