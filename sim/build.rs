@@ -79,6 +79,15 @@ fn main() {
                             }
                         };
                         let name = format!("{}_filter", system.name);
+                        if let Some(other) = filters.get(&name) {
+                            if other.source != system.source {
+                                eprintln!(
+                                    "{}: system name `{}` is also the name of {}: each filter needs its own name",
+                                    system.source, system.name, other.source
+                                );
+                                std::process::exit(1);
+                            }
+                        }
                         filters.insert(name.clone(), system);
                         Some(name)
                     }
@@ -210,8 +219,8 @@ fn aquatic_plants(
 /// simulation needs.
 /// The standing-up plants (each model as it is) and filters, the table `STANDING`
 /// (module, model label, patient label, source and patient digests, filter module or
-/// ""), and `with_standing!`, which calls `$f::<P, S>(plant, filter, …)` for a pair (a
-/// run without a filter gets `S = ()`).
+/// ""), `FILTERS` (module, digest), and `with_standing!`, which calls `$f::<P, S>(plant,
+/// filter, …)` for a pair (a scenario without a filter gets `S = NoFilter`).
 fn standing_plants(
     out_dir: &str,
     index: &mut String,
@@ -246,6 +255,12 @@ fn standing_plants(
             system.name, system.source
         ));
     }
+    index.push_str("/// The standing-up filters: (module, sha256 of the system file's text).\npub const FILTERS: &[(&str, &str)] = &[\n");
+    for (module, system) in &filters {
+        let sha = exodyn_codegen::text::sha256_hex(system.source_text.as_bytes());
+        index.push_str(&format!("    ({module:?}, {sha:?}),\n"));
+    }
+    index.push_str("];\n\n");
     index.push_str("/// The standing-up plants: (module, model label, patient label, source sha256, patient sha256).\npub const STANDING: &[(&str, &str, &str, &str, &str)] = &[\n");
     for (module, (model_label, patient_label, model)) in &plants {
         let source_sha = exodyn_codegen::text::sha256_hex(model.source_text.as_bytes());

@@ -362,6 +362,16 @@ pub fn simulate_standing(
         .filter_name
         .as_ref()
         .map_or(String::new(), |n| format!("{n}_filter"));
+    if let Some(path) = &st.filter {
+        let system = description::load_system(path).map_err(SimError::Description)?;
+        let current = exodyn_codegen::text::sha256_hex(system.source_text.as_bytes());
+        if !plants::FILTERS.contains(&(filter.as_str(), current.as_str())) {
+            return Err(SimError::NotCompiled(format!(
+                "the filter {} changed since the simulator was built, or was never compiled in; rebuild it (`cargo build --release`)",
+                one_line(&system.source)
+            )));
+        }
+    }
     let scenario = &loaded.scenario;
     let runs = with_standing!(module, filter.as_str(), run_standing(scenario, st, &body))
         .ok_or_else(|| {

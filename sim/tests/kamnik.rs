@@ -51,7 +51,8 @@ fn sc5_she_stands_up_on_her_arms_alone() {
         (f.arm_share - 1.0).abs() < 1e-12 && f.mean_robot_vertical == 0.0,
         "{f:?}"
     );
-    // The arms carry most of her weight (HAT and thighs) while rising.
+    // The arms carry most of her weight (the whole model, 73.06 kg: the ankle pin and
+    // her crouched legs take the rest) while rising.
     let weight = 73.06 * 9.81;
     assert!(
         f.mean_arm_vertical > 0.6 * weight && f.peak_arm_force < weight,
@@ -106,8 +107,8 @@ fn sc7_support_moves_from_robot_to_arms_as_the_factor_grows() {
     assert!(f[0].arm_share < 0.1 && f[2].arm_share > 0.9, "{f:?}");
 }
 
-/// SC8: the filter recovers the seat's known, changing force; the noise-free sensors
-/// satisfy the filter's measurement model exactly at the true state.
+/// SC8: the filter recovers the seat's known, changing force (the seat's force is only
+/// observed, never fed back).
 #[test]
 fn sc8_the_filter_recovers_a_known_support_force() {
     let l = load("kamnik_sc08_ekf");
@@ -130,7 +131,9 @@ fn sc8_the_filter_recovers_a_known_support_force() {
 }
 
 /// The sensors the simulator synthesises are the paper's measurement model at the true
-/// state: `h(x, u) = z` to rounding, at random states and loads.
+/// state: `h(x, u) = z` to rounding, at random states and loads. The hip forces come from
+/// the same balance as rows 4–7 of `h`, so the independent part is the moment rows 8–9
+/// (the signs of every lever arm and moment) and the accelerometer rows.
 #[test]
 fn the_sensors_are_the_filters_measurement_model_at_the_true_state() {
     let l = load("kamnik_sc08_ekf");
@@ -230,6 +233,15 @@ fn s34_force_rows_make_the_closed_loop_an_integrator() {
     st.support = vec![Support::Pdrama];
     st.scaling = vec![0.5];
     let r = runs(&scaled);
-    let f = &r[0].findings;
-    assert!(!f.stood || f.max_position_error > 0.1, "{f:?}");
+    let run = &r[0];
+    // The support integrates the arm force every period: it soon exceeds twice her
+    // weight and the trunk is thrown off its reference.
+    let weight = 73.06 * 9.81;
+    let peak = run
+        .samples
+        .iter()
+        .map(|s| s.robot_force[1])
+        .fold(0.0, f64::max);
+    assert!(peak > 2.0 * weight, "peak support {peak} N");
+    assert!(run.findings.max_position_error > 0.1, "{:?}", run.findings);
 }

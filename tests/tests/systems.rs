@@ -371,3 +371,62 @@ fn the_pdrama_filter_is_consistent_with_its_own_noise_model() {
         "NEES mean {mean}, expected 7 ± {band}"
     );
 }
+
+/// A system attached to a link model reads its coordinate-dependent quantities by name:
+/// positions and rotations equal the generated kinematics, velocities and accelerations
+/// the central differences of the positions along the motion; `10 deg` is an angle.
+#[test]
+fn formulas_read_a_link_models_kinematics() {
+    use exodyn_generated::kamnik3;
+    let s = exodyn_codegen::description::load_system(std::path::Path::new(
+        "fixtures/systems/kamnik3_kinematics.yaml",
+    ))
+    .unwrap_or_else(|d| panic!("{d}"));
+    let g = generate_system(&s, &Default::default()).expect("generates");
+    let h_at = |q: [f64; 3], qd: [f64; 3], qdd: [f64; 3]| {
+        let names = [
+            "q_a", "q_k", "q_h", "qd_a", "qd_k", "qd_h", "qdd_a", "qdd_k", "qdd_h",
+        ];
+        let values: Vec<(&str, f64)> = names
+            .iter()
+            .zip(q.iter().chain(&qd).chain(&qdd))
+            .map(|(n, v)| (*n, *v))
+            .chain([("t", 0.0)])
+            .collect();
+        eval(&g, "h", &values)
+    };
+    let mut rng = Rng(11);
+    for _ in 0..20 {
+        let q: [f64; 3] = std::array::from_fn(|_| rng.next());
+        let qd: [f64; 3] = std::array::from_fn(|_| 2.0 * rng.next());
+        let qdd: [f64; 3] = std::array::from_fn(|_| 5.0 * rng.next());
+        let h = h_at(q, qd, qdd);
+        let com = kamnik3::link_centres_of_mass(&q)[2];
+        let sh = kamnik3::world_from_shoulders(&q);
+        let hat = kamnik3::world_from_hat(&q);
+        let close = |a: f64, b: f64, tol: f64| assert!((a - b).abs() < tol, "{a} vs {b}");
+        close(h[0], com[0], 1e-12);
+        close(h[1], com[2], 1e-12);
+        close(h[4], sh[2][3], 1e-12);
+        close(h[6], hat[0][2], 1e-12);
+        close(h[7], 10f64.to_radians(), 1e-15);
+        // Along the motion q(τ) = q + qd τ + qdd τ²/2: d/dτ and d²/dτ² at τ = 0.
+        let e = 1e-4;
+        let at = |tau: f64| {
+            let qt: [f64; 3] =
+                std::array::from_fn(|i| q[i] + qd[i] * tau + 0.5 * qdd[i] * tau * tau);
+            let qdt: [f64; 3] = std::array::from_fn(|i| qd[i] + qdd[i] * tau);
+            h_at(qt, qdt, qdd)
+        };
+        let (m, p) = (at(-e), at(e));
+        close(h[2], (p[0] - m[0]) / (2.0 * e), 1e-6);
+        close(h[3], (p[1] - 2.0 * h[1] + m[1]) / (e * e), 1e-4);
+        let shoulder_x = |tau: f64| {
+            let qt: [f64; 3] =
+                std::array::from_fn(|i| q[i] + qd[i] * tau + 0.5 * qdd[i] * tau * tau);
+            kamnik3::world_from_shoulders(&qt)[0][3]
+        };
+        let fd = (shoulder_x(e) - 2.0 * shoulder_x(0.0) + shoulder_x(-e)) / (e * e);
+        close(h[5], fd, 1e-4);
+    }
+}

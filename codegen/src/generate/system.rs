@@ -56,6 +56,61 @@ fn symbolic(e: crate::symbolic::SymbolicError) -> GenerateError {
 }
 
 /// Builds `f` in `g` with the values of `env`.
+/// Builds the link-model quantities the formulas name (dotted names) into `g` under
+/// those names: derived on the link model's own graph, then imported with its
+/// coordinates, rates and accelerations replaced by the system's names for them.
+fn link_model_quantities(
+    g: &mut Graph,
+    s: &SystemModel,
+    env: &mut BTreeMap<String, Id>,
+) -> Result<(), GenerateError> {
+    let formulas = s
+        .definitions
+        .iter()
+        .map(|(_, f)| f)
+        .chain(&s.dynamics)
+        .chain(&s.measurement);
+    let mut names: Vec<String> = formulas
+        .flat_map(|f| f.names().into_iter().map(|(n, _)| n.to_string()))
+        .filter(|n| n.contains('.'))
+        .collect();
+    names.sort();
+    names.dedup();
+    if names.is_empty() {
+        return Ok(());
+    }
+    let invalid = |m: String| GenerateError::Derivation(DerivationError::InvalidModel(m));
+    let Some(link) = &s.link_model else {
+        return Err(invalid(format!(
+            "`{}` names a link model but the system has none (the description was not checked)",
+            names[0]
+        )));
+    };
+    let quantities = names
+        .iter()
+        .map(|n| {
+            crate::description::system::link::formula_quantity(&link.model, n).map_err(invalid)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let (source, roots) = crate::mechanics::link_quantities(&link.model, &quantities)
+        .map_err(GenerateError::Derivation)?;
+    let by_name = |name: &str| -> Option<Id> {
+        let (list, index) = [("qdd", 2), ("qd", 1), ("q", 0)]
+            .iter()
+            .find_map(|(prefix, k)| {
+                name.strip_prefix(prefix)
+                    .and_then(|i| i.parse::<usize>().ok())
+                    .map(|i| (*k, i))
+            })?;
+        env.get(link.coordinates[list].get(index)?).copied()
+    };
+    let copies = g.import(&source, &roots, by_name).map_err(symbolic)?;
+    for (name, id) in names.into_iter().zip(copies) {
+        env.insert(name, id);
+    }
+    Ok(())
+}
+
 fn build(g: &mut Graph, f: &Formula, env: &BTreeMap<String, Id>) -> Result<Id, GenerateError> {
     Ok(match f {
         Formula::Number(x) => g.constant(*x),
@@ -170,6 +225,7 @@ pub fn generate_system(
     env.insert("dt".into(), dt);
     let pi = g.constant(std::f64::consts::PI);
     env.insert("pi".into(), pi);
+    link_model_quantities(&mut g, s, &mut env)?;
     for (name, f) in &s.definitions {
         let id = build(&mut g, f, &env)?;
         env.insert(name.clone(), id);

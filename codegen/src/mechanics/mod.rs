@@ -278,3 +278,58 @@ impl Derivation {
 
 #[cfg(test)]
 mod tests;
+
+/// The coordinate-dependent link-model quantities a state-space system's formulas name
+/// (`description::system::link::formula_quantity`), on a graph of their own whose
+/// symbols are the model's `q{i}`, `qd{i}` and `qdd{i}`: positions from the forward
+/// kinematics, velocities and accelerations by differentiating them on the graph
+/// (`v = Σ ∂p/∂q_j q̇_j`, `a = Σ ∂v/∂q_j q̇_j + Σ ∂v/∂q̇_j q̈_j`).
+///
+/// # Errors
+/// [`DerivationError`] when the graph cannot be built.
+pub fn link_quantities(
+    model: &Model,
+    quantities: &[crate::description::system::link::FormulaQuantity],
+) -> Result<(Graph, Vec<Id>), DerivationError> {
+    use crate::description::system::link::{FormulaQuantity, PointMotion, PointRef};
+    let mut t = Tracer::new(model, DEFAULT_NODE_LIMIT).map_err(DerivationError::from)?;
+    let mut roots = Vec::with_capacity(quantities.len());
+    for q in quantities {
+        let root = match *q {
+            FormulaQuantity::Rotation(link, frame, r, c) => match frame {
+                Some(f) => t.frame_world(f).0[r][c],
+                None => t.poses[link].r_world[r][c],
+            },
+            FormulaQuantity::Point(point, motion, axis) => {
+                let p = match point {
+                    PointRef::Origin(l) => t.poses[l].p_world,
+                    PointRef::Com(l) => t.com_world(l),
+                    PointRef::Frame(f) => t.frame_origin_world(f),
+                }[axis];
+                let rate =
+                    |t: &mut Tracer, x: Id, wrt: &[Id], by: &[Id]| -> Result<Id, DerivationError> {
+                        let mut terms = Vec::with_capacity(wrt.len());
+                        for (&w, &b) in wrt.iter().zip(by) {
+                            let d = t.g.derivative(x, w).map_err(DerivationError::from)?;
+                            terms.push(t.g.mul(d, b));
+                        }
+                        Ok(t.g.sum(&terms))
+                    };
+                let (qs, qds, qdds) = (t.q.clone(), t.qd.clone(), t.qdd.clone());
+                match motion {
+                    PointMotion::Position => p,
+                    PointMotion::Velocity => rate(&mut t, p, &qs, &qds)?,
+                    PointMotion::Acceleration => {
+                        let v = rate(&mut t, p, &qs, &qds)?;
+                        let a1 = rate(&mut t, v, &qs, &qds)?;
+                        let a2 = rate(&mut t, v, &qds, &qdds)?;
+                        t.g.add(a1, a2)
+                    }
+                }
+            }
+        };
+        roots.push(root);
+    }
+    let graph = std::mem::replace(&mut t.g, Graph::new());
+    Ok((graph, roots))
+}

@@ -756,6 +756,40 @@ impl Graph {
         }
     }
 
+    /// Copies the expressions `roots` of graph `source` into this graph (interned and
+    /// simplified here), each symbol of `source` replaced by what `symbol` gives for it;
+    /// the copies of `roots`, in order. `None` for a symbol is an error naming it.
+    ///
+    /// # Errors
+    /// [`SymbolicError::MissingBinding`] for a symbol `symbol` does not map.
+    pub fn import(
+        &mut self,
+        source: &Graph,
+        roots: &[Id],
+        symbol: impl Fn(&str) -> Option<Id>,
+    ) -> Result<Vec<Id>, SymbolicError> {
+        let mut copies: std::collections::BTreeMap<Id, Id> = std::collections::BTreeMap::new();
+        for id in source.reachable(roots) {
+            let node = source.node(id).clone();
+            let copy = match &node {
+                Node::Symbol(s) => {
+                    let name = &source.symbol_info(*s).name;
+                    symbol(name)
+                        .ok_or_else(|| SymbolicError::MissingBinding { name: name.clone() })?
+                }
+                _ => {
+                    let table = &copies;
+                    self.rebuild(&node, |child| table.get(&child).copied().unwrap_or(child))
+                }
+            };
+            copies.insert(id, copy);
+        }
+        Ok(roots
+            .iter()
+            .map(|r| copies.get(r).copied().unwrap_or(*r))
+            .collect())
+    }
+
     /// Ids of all nodes reachable from `roots`, ascending (children before parents).
     pub fn reachable(&self, roots: &[Id]) -> Vec<Id> {
         let Some(max) = roots.iter().map(|r| r.index()).max() else {

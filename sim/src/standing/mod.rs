@@ -11,7 +11,7 @@
 //!    state (the subject's own senses);
 //! 3. the support's force: the seat's position loop on the hip (always before the
 //!    rise; `position` after it too), zero, or the filter's last estimate (ideal force
-//!    control, one period late); a seat pushes and never pulls, so its vertical force
+//!    control, one period late, within the seat's limits below); a seat pushes and never pulls, so its vertical force
 //!    is clipped at zero and its horizontal one at the friction limit `μ F_z`;
 //! 4. the accelerations from the generated forward dynamics, and from them the sensors
 //!    the paper's filter reads (S28, S36) in Kamnik's frame, with noise: the gyro, the
@@ -64,9 +64,10 @@ pub struct Sample {
 /// What a run shows: the numbers the paper argues with.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Findings {
-    /// Whether the run ended standing: the shoulders within 3 cm of the reference's
-    /// standing height, the trunk within 5° of upright, the values finite throughout.
-    /// (The knee is not tracked by the arms: see `final_knee_flexion`.)
+    /// Whether the run ended standing: the shoulders risen to within 10 % of the
+    /// reference's rise from the seated to the standing height, the trunk within 5° of
+    /// its reference, the values finite throughout. (The knee is not tracked by the
+    /// arms: see `final_knee_flexion`.)
     pub stood: bool,
     /// Shoulder height below the standing reference at the end (m).
     pub final_height_error: f64,
@@ -102,7 +103,8 @@ pub struct Findings {
     pub mean_nees: f64,
     /// Mean NIS (9 measurements; 9 for a consistent filter).
     pub mean_nis: f64,
-    /// Measurements the filter refused (non-finite or gated).
+    /// Measurements the filter refused (non-finite or gated) and time updates it
+    /// could not make.
     pub refused: u32,
 }
 
@@ -266,6 +268,9 @@ pub fn sense(
     }
 }
 
+/// The measurements that are arm loads (`f_y,sh`, `f_z,sh`, `m_x,sh`).
+const ARM_ROWS: [usize; 3] = [3, 4, 7];
+
 /// The filter's inputs from its measurements: `[f_y,hip, f_z,hip, f_y,sh, f_z,sh,
 /// m_x,hip, m_x,sh]` (E29: the same readings).
 pub fn inputs(z: &[f64; 9]) -> [f64; 6] {
@@ -350,10 +355,12 @@ where
         };
         // A seat pushes, it cannot pull: its vertical force is never negative, and its
         // horizontal force is friction, at most μ times the vertical.
+        // (A non-finite command, which only a diverged filter could give, is no force.)
         let unilateral = |f: [f64; 2]| {
-            let up = f[1].max(0.0);
+            let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
+            let up = finite(f[1]).max(0.0);
             let limit = st.seat[2] * up;
-            [f[0].clamp(-limit, limit), up]
+            [finite(f[0]).clamp(-limit, limit), up]
         };
         let robot = unilateral(if t < st.rise[0] {
             seat(seat_at, (0.0, 0.0))
@@ -396,13 +403,17 @@ where
             for (zi, s) in z.iter_mut().zip(sigma) {
                 *zi += s * rng.normal();
             }
-            // The arm loads × the feedback factor (SC7), as the filter sees them.
-            for i in [3, 4, 7] {
+            // The arm-load readings × the feedback factor (SC7), noise and all: the
+            // filter's R for them scales with it.
+            for i in ARM_ROWS {
                 z[i] *= scaling;
             }
             let u = inputs(&z);
             let f = ekf.get_or_insert_with(|| {
-                let r = sigma.map(|s| s * s);
+                let mut r = sigma.map(|s| s * s);
+                for i in ARM_ROWS {
+                    r[i] *= scaling * scaling;
+                }
                 Ekf::diagonal(sensed.truth, [st.p0; 7], st.q, r)
             });
             if k > 0 {
@@ -420,7 +431,7 @@ where
                 .cholesky()
                 .map_or(f64::NAN, |c| ev.dot(&c.solve(&ev)));
         }
-        if k % every == 0 {
+        if k % every == 0 || k == steps {
             samples.push(Sample {
                 t,
                 q,
@@ -490,9 +501,11 @@ where
     }
     let refused = ekf.as_ref().map_or(0, |f| {
         let s = f.stats();
-        s.non_finite.iter().chain(&s.gated).sum()
+        s.non_finite.iter().chain(&s.gated).sum::<u32>() + s.failed_predictions
     });
-    let findings = findings(st, &samples, failed, refused);
+    let height = |q: &[f64; 3]| body.shoulders(q, &[0.0; 3], &[0.0; 3]).p.1;
+    let rise_height = height(&st.standing) - height(&st.seated);
+    let findings = findings(st, &samples, failed, refused, rise_height);
     StandingRun {
         label: run_label(support, scaling),
         support,
@@ -502,7 +515,13 @@ where
     }
 }
 
-fn findings(st: &Standing, samples: &[Sample], failed: bool, refused: u32) -> Findings {
+fn findings(
+    st: &Standing,
+    samples: &[Sample],
+    failed: bool,
+    refused: u32,
+    rise_height: f64,
+) -> Findings {
     let [t0, t1] = st.rise;
     let early = t0 + 0.4 * (t1 - t0);
     let norm = |f: [f64; 2]| f[0].hypot(f[1]);
@@ -521,7 +540,9 @@ fn findings(st: &Standing, samples: &[Sample], failed: bool, refused: u32) -> Fi
     let final_height_error = last.map_or(f64::NAN, |s| s.error[1]);
     let stood = !failed
         && last.is_some_and(|s| {
-            s.error[1].abs() < 0.03 && s.error[2].abs() < deg5 && s.t >= st.rise[1]
+            s.error[1].abs() < 0.1 * rise_height.abs()
+                && s.error[2].abs() < deg5
+                && s.t >= st.rise[1]
         })
         && samples.iter().all(|s| s.q.iter().all(|x| x.is_finite()));
     let arm: f64 = rise.iter().map(|s| s.shoulder_force[1]).sum();

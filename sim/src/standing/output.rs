@@ -136,7 +136,7 @@ pub fn markdown(scenario: &Scenario, st: &Standing, runs: &[StandingRun]) -> Str
         }
     };
     row(
-        "reached standing (shoulders within 3 cm of the standing height, trunk within 5°)",
+        "reached standing (shoulders risen to within 10 % of the reference's rise, trunk within 5°)",
         "yes, in the same time sequence as measured (Fig. 5)",
         &|r| {
             if r.findings.stood {

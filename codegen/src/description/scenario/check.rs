@@ -241,8 +241,13 @@ impl ScenarioChecker<'_> {
                 .map(ScenarioKind::Aquatic)
         } else if let Some(s) = &f.standing {
             let base = self.base;
-            self.standing(s, duration.unwrap_or(0.0), base)
-                .map(ScenarioKind::Standing)
+            self.standing(
+                s,
+                duration.unwrap_or(0.0),
+                control_rate.unwrap_or(1000.0),
+                base,
+            )
+            .map(ScenarioKind::Standing)
         } else {
             None
         };

@@ -218,23 +218,34 @@ impl ScenarioChecker<'_> {
         &mut self,
         s: &StandingDesc,
         duration: f64,
+        control_rate: f64,
         base: &Path,
     ) -> Option<Standing> {
         let p = "standing";
         let mut ok = true;
-        // The model: a planar three-joint chain with shoulders.
-        let planar = self.model.dof() == 3
-            && self
-                .model
-                .links
-                .iter()
-                .all(|l| l.joint.axis == [0.0, 1.0, 0.0])
-            && self.model.frames.iter().any(|f| f.name == "shoulders");
-        if !planar {
+        // The model: what `sim::standing::body` assumes, all of it.
+        let m = self.model;
+        let links = &m.links;
+        let chain = links.len() == 3
+            && m.dof() == 3
+            && links.iter().enumerate().all(|(i, l)| {
+                l.parent == i.checked_sub(1)
+                    && l.joint.kind == crate::description::JointKind::Revolute
+                    && l.joint.dof == Some(i)
+                    && l.joint.axis == [0.0, 1.0, 0.0]
+                    && l.joint.origin.rotation == crate::description::Pose::IDENTITY.rotation
+                    && l.joint.origin.translation[1] == 0.0
+            });
+        let gravity_down = m.gravity[0] == 0.0 && m.gravity[1] == 0.0 && m.gravity[2] < 0.0;
+        let shoulders = m
+            .frames
+            .iter()
+            .any(|f| f.name == "shoulders" && f.link == 2);
+        if !(chain && gravity_down && shoulders) {
             self.error(
                 "model",
-                format!("`{}` is not a sagittal three-segment chain with shoulders", self.model.name),
-                "expected three revolute joints about +y (ankle, knee, hip) and a frame `shoulders` on the last link",
+                format!("`{}` is not a sagittal three-segment chain with shoulders", m.name),
+                "expected three revolute joints about +y in a chain (ankle, knee, hip; unrotated origins in the x–z plane), gravity along −z, and a frame `shoulders` on the last link",
             );
             return None;
         }
@@ -291,7 +302,10 @@ impl ScenarioChecker<'_> {
                     "",
                 )
                 .is_some();
-            if scaling[..i].iter().any(|x| (x - k).abs() < 5e-3) {
+            if scaling[..i]
+                .iter()
+                .any(|x| format!("{x:.2}") == format!("{k:.2}"))
+            {
                 self.error(
                     &format!("{p}.scaling[{i}]"),
                     "scaling factor repeated",
@@ -344,6 +358,18 @@ impl ScenarioChecker<'_> {
                                     zs.join(", ")
                                 ),
                             );
+                            ok = false;
+                        }
+                        if (sys.period * control_rate - 1.0).abs() > 1e-9 {
+                            self.error(&format!("{p}.filter"), format!("`{}` runs every {} s, the scenario every {} s", sys.name, sys.period, 1.0 / control_rate), "expected the filter's period to be the control period: it runs once per period");
+                            ok = false;
+                        }
+                        if !sys
+                            .parameters
+                            .iter()
+                            .any(|(n, _, runtime)| n == "force_rows" && *runtime)
+                        {
+                            self.error(&format!("{p}.filter"), format!("`{}` has no runtime parameter `force_rows`", sys.name), "expected `force_rows` among its runtime parameters (1: S34's force rows, 0: a random walk)");
                             ok = false;
                         }
                         let same_body = sys.link_model.as_ref().is_some_and(|l| {

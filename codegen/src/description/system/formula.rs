@@ -12,8 +12,10 @@
 //! primary = number | name | function '(' expr (',' expr)* ')' | '(' expr ')'
 //! ```
 //!
-//! Numbers are decimal with an optional exponent (`1.5e-3`); names are ASCII letters,
-//! digits and `_`, not starting with a digit. Functions: `sin cos tan atan2 sqrt exp
+//! Numbers are decimal with an optional exponent (`1.5e-3`) and an optional angle unit
+//! (`5 deg`, `0.1 rad`, as in the models); names are ASCII letters, digits and `_`, not
+//! starting with a digit, and with a `link_model:` also dotted references into it
+//! (`hat.com.acceleration.x`, `link.rs`). Functions: `sin cos tan atan2 sqrt exp
 //! tanh abs`. An exponent must be a constant (numbers only) whose value is an integer, or
 //! ±0.5 (a square root).
 
@@ -240,12 +242,23 @@ impl Parser {
             Some(c) if c.is_ascii_digit() || c == '.' => self.number(),
             Some(c) if c.is_ascii_alphabetic() || c == '_' => {
                 let start = self.at;
-                while self
-                    .chars
-                    .get(self.at)
-                    .is_some_and(|c| c.is_ascii_alphanumeric() || *c == '_')
-                {
-                    self.at += 1;
+                loop {
+                    while self
+                        .chars
+                        .get(self.at)
+                        .is_some_and(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    {
+                        self.at += 1;
+                    }
+                    // A dot joins the parts of a link-model reference.
+                    let next = self.chars.get(self.at + 1);
+                    if self.chars.get(self.at) == Some(&'.')
+                        && next.is_some_and(|c| c.is_ascii_alphabetic() || *c == '_')
+                    {
+                        self.at += 1;
+                    } else {
+                        break;
+                    }
                 }
                 let name: String = self.chars[start..self.at].iter().collect();
                 let func = Func::ALL.iter().find(|(n, _)| *n == name).map(|(_, f)| *f);
@@ -323,7 +336,31 @@ impl Parser {
             digits(self);
         }
         let text: String = self.chars[start..self.at].iter().collect();
-        match text.parse::<f64>() {
+        // An angle unit may follow, as in the models' angles: `5 deg`, `0.1 rad`.
+        let end = self.at;
+        let mut unit = 1.0;
+        let mut at = end;
+        while self.chars.get(at).is_some_and(|c| *c == ' ') {
+            at += 1;
+        }
+        let word_end = (at..=self.chars.len())
+            .find(|&i| {
+                !self
+                    .chars
+                    .get(i)
+                    .is_some_and(|c| c.is_ascii_alphanumeric() || *c == '_')
+            })
+            .unwrap_or(at);
+        let word: String = self.chars[at..word_end].iter().collect();
+        match word.as_str() {
+            "deg" => {
+                unit = std::f64::consts::PI / 180.0;
+                self.at = word_end;
+            }
+            "rad" => self.at = word_end,
+            _ => {}
+        }
+        match text.parse::<f64>().map(|v| v * unit) {
             Ok(v) if v.is_finite() => Ok(Formula::Number(v)),
             _ => Err(FormulaError {
                 offset: start,

@@ -10,7 +10,14 @@
 //!   r_z_sh: shoulders.from_com.z     # m: a frame (or a link's joint) from its link's COM
 //! ```
 //!
-//! References, all constants of the model for its patient (in the link's frame):
+//! With `coordinates:` (and `rates:`, `accelerations:`) naming the system's states or
+//! inputs that are the model's joint coordinates, formulas may name its
+//! coordinate-dependent quantities too ([`formula_quantity`]): `<point>.position.x`,
+//! `.velocity.`, `.acceleration.` of a link's origin, `<link>.com` or a frame, and
+//! `<link or frame>.rotation.xz`; the generator derives them on the link model's graph
+//! (`mechanics::link_quantities`) and imports them into the system's.
+//!
+//! Parameter references, all constants of the model for its patient (in the link's frame):
 //! `<link>.mass`, `<link>.com.<x|y|z>`, `<link>.inertia.<xx|yy|zz|xy|xz|yz>`,
 //! `<point>.from_com.<x|y|z>` (a frame, or a link standing for its joint origin, from
 //! the centre of mass of the link it is fixed to), and `total_mass`.
@@ -164,5 +171,103 @@ mod tests {
         ] {
             assert!(resolve(m, bad).is_err(), "{bad}");
         }
+    }
+}
+
+/// How a point of the link model moves: what a formula reads of it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PointMotion {
+    /// World position (m).
+    Position,
+    /// World velocity (m/s): needs `rates:`.
+    Velocity,
+    /// World acceleration (m/s²): needs `rates:` and `accelerations:`.
+    Acceleration,
+}
+
+/// A point of the link model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PointRef {
+    /// A link's origin (its joint).
+    Origin(usize),
+    /// A link's centre of mass.
+    Com(usize),
+    /// A frame's origin.
+    Frame(usize),
+}
+
+/// A quantity of the link model that depends on its coordinates, named in a formula.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FormulaQuantity {
+    /// Component `axis` of a point's world position, velocity or acceleration.
+    Point(PointRef, PointMotion, usize),
+    /// Entry `(row, column)` of a link's or frame's rotation to the world: `Some(frame)`
+    /// or `None` with the link.
+    Rotation(usize, Option<usize>, usize, usize),
+}
+
+/// Reads a dotted formula name as a quantity of `model`: `<point>.<position | velocity |
+/// acceleration>.<x|y|z>` with `<point>` a link (its origin), `<link>.com` or a frame,
+/// and `<link or frame>.rotation.<xx|xy|…|zz>` (the world-from-link rotation's entry).
+pub fn formula_quantity(model: &Model, text: &str) -> Result<FormulaQuantity, String> {
+    let parts: Vec<&str> = text.split('.').collect();
+    let link = |n: &str| model.links.iter().position(|l| l.name == n);
+    let frame = |n: &str| model.frames.iter().position(|f| f.name == n);
+    let axis = |a: &str| {
+        AXES.iter().position(|x| *x == a).ok_or_else(|| {
+            format!(
+                "`{}` is not a component: expected x, y or z",
+                crate::text::bounded(a, 20)
+            )
+        })
+    };
+    let motion = |m: &str| match m {
+        "position" => Some(PointMotion::Position),
+        "velocity" => Some(PointMotion::Velocity),
+        "acceleration" => Some(PointMotion::Acceleration),
+        _ => None,
+    };
+    let unknown = |n: &str| {
+        let mut v: Vec<&str> = model.links.iter().map(|l| l.name.as_str()).collect();
+        v.extend(model.frames.iter().map(|f| f.name.as_str()));
+        format!(
+            "`{}` is neither a link nor a frame of `{}` (it has {})",
+            crate::text::bounded(n, 40),
+            model.name,
+            v.join(", ")
+        )
+    };
+    match parts.as_slice() {
+        [name, "com", m, a] => {
+            let l = link(name).ok_or_else(|| unknown(name))?;
+            let m = motion(m).ok_or("expected `position`, `velocity` or `acceleration` after `com`")?;
+            Ok(FormulaQuantity::Point(PointRef::Com(l), m, axis(a)?))
+        }
+        [name, "rotation", rc] => {
+            let mut chars = rc.chars();
+            let (Some(r), Some(c), None) = (chars.next(), chars.next(), chars.next()) else {
+                return Err("expected a rotation entry such as `rotation.xz` (row, column)".into());
+            };
+            let (r, c) = (axis(&r.to_string())?, axis(&c.to_string())?);
+            if let Some(l) = link(name) {
+                Ok(FormulaQuantity::Rotation(l, None, r, c))
+            } else if let Some(f) = frame(name) {
+                Ok(FormulaQuantity::Rotation(model.frames[f].link, Some(f), r, c))
+            } else {
+                Err(unknown(name))
+            }
+        }
+        [name, m, a] if motion(m).is_some() => {
+            let m = motion(m).unwrap_or(PointMotion::Position);
+            let p = if let Some(l) = link(name) {
+                PointRef::Origin(l)
+            } else if let Some(f) = frame(name) {
+                PointRef::Frame(f)
+            } else {
+                return Err(unknown(name));
+            };
+            Ok(FormulaQuantity::Point(p, m, axis(a)?))
+        }
+        _ => Err("expected `<link or frame>.<position | velocity | acceleration>.<x|y|z>`, `<link>.com.<position | velocity | acceleration>.<x|y|z>` or `<link or frame>.rotation.<row><column>`".into()),
     }
 }

@@ -24,12 +24,16 @@
 //! measurement:                 # one formula per measurement
 //!   gyro: phi_d
 //! input_jacobian: false        # also emit ∂f/∂u
-//! link_model: { model: ../models/kamnik3.yaml }   # optional: parameters may then name
-//!                              # its constants, `m_hat: hat.mass` (`link.rs`)
+//! link_model:                  # optional: parameters may then name its constants,
+//!   model: ../models/kamnik3.yaml   # `m_hat: hat.mass`, and with `coordinates:` the
+//!   coordinates: [q_a, q_k, q_h]    # formulas its kinematics, `hat.com.acceleration.z`
+//!   rates: [qd_a, qd_k, qd_h]       # (states or inputs of this system; `link.rs`)
+//!   accelerations: [qdd_a, qdd_k, qdd_h]
 //! ```
 //!
 //! Formulas (`formula.rs`): `+ - * / ^`, unary minus, parentheses, `sin cos tan atan2
-//! sqrt exp tanh abs`, numbers, and the names above plus `dt` and `pi`.
+//! sqrt exp tanh abs`, numbers (angles may carry `deg` or `rad`), and the names above
+//! plus `dt` and `pi`.
 
 pub mod formula;
 pub mod link;
@@ -101,6 +105,11 @@ pub struct LinkModelRef {
     pub patient_path: Option<std::path::PathBuf>,
     /// Each parameter read from the model: (name, reference as written).
     pub references: Vec<(String, String)>,
+    /// The model, for the formulas' references to its coordinate-dependent quantities.
+    pub model: super::Model,
+    /// The system's names (states or inputs) of the model's joint coordinates, rates
+    /// and accelerations, in the model's coordinate order (empty: not given).
+    pub coordinates: [Vec<String>; 3],
 }
 
 #[derive(Debug, Deserialize)]
@@ -108,6 +117,9 @@ pub struct LinkModelRef {
 struct LinkModelDesc {
     model: String,
     patient: Option<String>,
+    coordinates: Option<Vec<String>>,
+    rates: Option<Vec<String>>,
+    accelerations: Option<Vec<String>>,
 }
 
 /// Names a formula may use besides the system's own.
@@ -178,6 +190,7 @@ pub fn parse_system_in(source: &str, text: &str, base: &Path) -> Result<SystemMo
         loc: &loc,
         lines: &lines,
         diags: Vec::new(),
+        link: None,
     };
     // The link model first: the parameters may read it.
     let linked = match &file.link_model {
@@ -222,6 +235,9 @@ struct Checker<'a> {
     loc: &'a Locations,
     lines: &'a LineIndex<'a>,
     diags: Vec<Diagnostic>,
+    /// The link model formulas may name quantities of, and whether its rates and
+    /// accelerations are given.
+    link: Option<(super::Model, bool, bool)>,
 }
 
 impl Checker<'_> {
@@ -347,6 +363,31 @@ impl Checker<'_> {
                 let mut ok = true;
                 for (name, offset) in f.names() {
                     if known.contains(name) || BUILTIN_NAMES.contains(&name) {
+                        continue;
+                    }
+                    if name.contains('.') {
+                        let why = match &self.link {
+                            None => Err("expected a name of the system: a dotted name reads a link model, and this system has no `link_model:`".to_string()),
+                            Some((model, rates, accelerations)) => link::formula_quantity(model, name).and_then(|q| match q {
+                                link::FormulaQuantity::Point(_, link::PointMotion::Velocity, _) if !*rates => Err("a velocity needs the link model's `rates:`".into()),
+                                link::FormulaQuantity::Point(_, link::PointMotion::Acceleration, _) if !(*rates && *accelerations) => Err("an acceleration needs the link model's `rates:` and `accelerations:`".into()),
+                                _ => Ok(()),
+                            }),
+                        };
+                        if let Err(why) = why {
+                            let d = self.at(
+                                pos.line,
+                                column(offset),
+                                path,
+                                format!(
+                                    "`{}` is not a quantity of the link model",
+                                    crate::text::bounded(name, 60)
+                                ),
+                                why,
+                            );
+                            self.diags.push(d);
+                            ok = false;
+                        }
                         continue;
                     }
                     let near = closest(name, known.iter().map(String::as_str).chain(BUILTIN_NAMES));
@@ -504,6 +545,61 @@ impl Checker<'_> {
         let inputs = f.inputs.clone().unwrap_or_default();
         ok &= self.names("states", &f.states, &mut taken);
         ok &= self.names("inputs", &inputs, &mut taken);
+        // The link model's coordinates, rates and accelerations: states or inputs, one
+        // per joint coordinate.
+        let mut coordinates: [Vec<String>; 3] = Default::default();
+        if let (Some(desc), Some((loaded, _))) = (&f.link_model, &linked) {
+            let dof = loaded.model.dof();
+            let lists = [
+                ("coordinates", &desc.coordinates),
+                ("rates", &desc.rates),
+                ("accelerations", &desc.accelerations),
+            ];
+            for (k, (key, list)) in lists.into_iter().enumerate() {
+                let Some(list) = list else { continue };
+                let path = format!("link_model.{key}");
+                if list.len() != dof {
+                    self.error(
+                        &path,
+                        format!("not one name per coordinate of `{}`", loaded.model.name),
+                        format!(
+                            "expected {dof} names (states or inputs), in the order {}",
+                            loaded.model.joint_names().join(", ")
+                        ),
+                    );
+                    ok = false;
+                    continue;
+                }
+                for (i, n) in list.iter().enumerate() {
+                    if !f.states.contains(n) && !inputs.contains(n) {
+                        self.error(
+                            &format!("{path}[{i}]"),
+                            format!(
+                                "`{}` is not a state or an input",
+                                crate::text::bounded(n, 40)
+                            ),
+                            "expected the name of a state or an input of this system",
+                        );
+                        ok = false;
+                    }
+                }
+                coordinates[k] = list.clone();
+            }
+            if !coordinates[0].is_empty() {
+                self.link = Some((
+                    loaded.model.clone(),
+                    !coordinates[1].is_empty(),
+                    !coordinates[2].is_empty(),
+                ));
+            } else if desc.rates.is_some() || desc.accelerations.is_some() {
+                self.error_at_key(
+                    "link_model",
+                    "rates without coordinates",
+                    "expected `coordinates:` too",
+                );
+                ok = false;
+            }
+        }
         if f.states.is_empty() {
             self.error("states", "no states", "expected at least one state");
             ok = false;
@@ -698,6 +794,8 @@ impl Checker<'_> {
             measurement,
             input_jacobian: f.input_jacobian.unwrap_or(false),
             link_model: linked.map(|(l, path)| LinkModelRef {
+                coordinates: coordinates.clone(),
+                model: l.model.clone(),
                 source: l.model.source.clone(),
                 sha256: crate::text::sha256_hex(l.model.source_text.as_bytes()),
                 path,
