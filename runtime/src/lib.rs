@@ -23,6 +23,7 @@ pub mod estimate;
 pub mod linalg;
 mod model;
 mod real;
+mod trig32;
 
 pub use model::{
     CentreOfMass, DragMode, Energy, Hydrodynamics, Kinematics, Linearisation, LqrDesign,

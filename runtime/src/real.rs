@@ -1,7 +1,8 @@
 //! The scalar abstraction every generated function is written against.
 //!
 //! [`Real`] is implemented for `f32` and `f64` on top of `libm`, so generated code runs
-//! without `std` and without `alloc` (the `thumbv7em-none-eabihf` build in CI proves it).
+//! without `std` and without `alloc` (the `thumbv7em-none-eabihf` build in CI proves it);
+//! `f32`'s sine and cosine are the project's own, in single precision only (`trig32`).
 //! **Invariant:** every method is total: none panics, whatever the input.
 
 use core::fmt::Debug;
@@ -114,7 +115,7 @@ pub trait Real:
 }
 
 macro_rules! impl_real {
-    ($t:ty, $sin:ident, $cos:ident, $sincos:ident, $tan:ident, $sqrt:ident, $tanh:ident,
+    ($t:ty, $sin:path, $cos:path, $sincos:path, $tan:ident, $sqrt:ident, $tanh:ident,
      $fabs:ident, $fmin:ident, $fmax:ident, $atan2:ident, $exp:ident, $log:ident) => {
         impl Real for $t {
             #[inline(always)]
@@ -127,15 +128,15 @@ macro_rules! impl_real {
             }
             #[inline(always)]
             fn sin(self) -> Self {
-                libm::$sin(self)
+                $sin(self)
             }
             #[inline(always)]
             fn cos(self) -> Self {
-                libm::$cos(self)
+                $cos(self)
             }
             #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {
-                libm::$sincos(self)
+                $sincos(self)
             }
             #[inline(always)]
             fn tan(self) -> Self {
@@ -191,8 +192,38 @@ macro_rules! impl_real {
     };
 }
 
-impl_real!(f64, sin, cos, sincos, tan, sqrt, tanh, fabs, fmin, fmax, atan2, exp, log);
-impl_real!(f32, sinf, cosf, sincosf, tanf, sqrtf, tanhf, fabsf, fminf, fmaxf, atan2f, expf, logf);
+impl_real!(
+    f64,
+    libm::sin,
+    libm::cos,
+    libm::sincos,
+    tan,
+    sqrt,
+    tanh,
+    fabs,
+    fmin,
+    fmax,
+    atan2,
+    exp,
+    log
+);
+// Sine and cosine in single precision only (`trig32`): `libm`'s evaluate in `f64`,
+// which a Cortex-M4F emulates in software.
+impl_real!(
+    f32,
+    crate::trig32::sin,
+    crate::trig32::cos,
+    crate::trig32::sin_cos,
+    tanf,
+    sqrtf,
+    tanhf,
+    fabsf,
+    fminf,
+    fmaxf,
+    atan2f,
+    expf,
+    logf
+);
 
 #[cfg(test)]
 mod tests {
