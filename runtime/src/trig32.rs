@@ -14,9 +14,11 @@
 //! Then minimax polynomials on `[−π/4, π/4]` (FreeBSD's and musl's coefficients,
 //! evaluated in `f32` in an order that keeps one rounding; below 2⁻¹² `sin x = x`). Measured against `f64` (`tests`), in ulp
 //! of the result (or in units of 6e-8 absolute near a zero, where the result's ulp
-//! vanishes): at most 1.54 over `[−4π, 4π]` sampled every 1e-5 rad, at most 2.01 over
-//! two million random floats of every exponent up to `f32::MAX`; `libm`'s, evaluated in
-//! `f64`, are within 1. Non-finite inputs give NaN.
+//! vanishes): at most 0.87 over `[−4π, 4π]` sampled every 1e-5 rad (the rounding error
+//! of the reduced argument carried into the polynomials), at most 1.53 over two million
+//! random floats of every exponent up to `f32::MAX` (beyond 16.5·π/2 the reduced
+//! argument is rounded once more); `libm`'s, evaluated in `f64`, are within 1.
+//! Non-finite inputs give NaN.
 
 /// `2/π` as bits, most significant first: `0.A2F9836E…`.
 const TWO_OVER_PI: [u32; 10] = [
@@ -116,22 +118,22 @@ const C1: f32 = f32::from_bits(0x3d2a_aa9f); // 0.04166662332373906
 const C2: f32 = f32::from_bits(0xbab6_043f); // -0.001388676377460993
 const C3: f32 = f32::from_bits(0x37cc_9a17); // 2.439044879627741e-5
 
-/// `sin r` for `|r| ≤ π/4`: `r` plus a correction small against it, so the result
-/// carries about one rounding.
-fn sin_poly(r: f32) -> f32 {
+/// `sin(r + lo)` for `|r| ≤ π/4`, `lo` below half an ulp of `r`: `r` plus a correction
+/// small against it, added last, so the result carries one rounding and the
+/// correction's (about a tenth of an ulp).
+fn sin_poly(r: f32, lo: f32) -> f32 {
     let z = r * r;
-    let w = z * z;
     let s = z * r;
-    (r + s * (S1 + z * S2)) + s * w * (S3 + z * S4)
+    r + (lo + s * (S1 + z * (S2 + z * (S3 + z * S4))))
 }
 
-/// `cos r` for `|r| ≤ π/4`: `1 − r²/2` split so its rounding error is recovered
-/// (`(1 − w) − r²/2` is exact), then the small terms.
-fn cos_poly(r: f32) -> f32 {
+/// `cos(r + lo)` for `|r| ≤ π/4`: `1 − r²/2` split so its rounding error is recovered
+/// (`(1 − w) − r²/2` is exact), then the small terms, added last.
+fn cos_poly(r: f32, lo: f32) -> f32 {
     let z = r * r;
     let hz = 0.5 * z;
     let w = 1.0 - hz;
-    w + (((1.0 - w) - hz) + z * z * (C1 + z * (C2 + z * C3)))
+    w + (((1.0 - w) - hz) + (z * z * (C1 + z * (C2 + z * C3)) - r * lo))
 }
 
 /// `(sin x, cos x)` in `f32` arithmetic only; NaN for a non-finite `x`.
@@ -145,9 +147,7 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
         return (x, 1.0 - 0.5 * x * x);
     }
     let (q, r, lo) = reduce(x);
-    let (s0, c0) = (sin_poly(r), cos_poly(r));
-    // sin(r + lo) ≈ sin r + lo cos r, cos(r + lo) ≈ cos r − lo sin r.
-    let (s, c) = (s0 + lo * c0, c0 - lo * s0);
+    let (s, c) = (sin_poly(r, lo), cos_poly(r, lo));
     match q {
         0 => (s, c),
         1 => (c, -s),
@@ -196,16 +196,16 @@ mod tests {
     }
 
     #[test]
-    fn within_1_54_ulp_over_the_joint_range() {
+    fn within_0_87_ulp_over_the_joint_range() {
         let n = (8.0 * core::f64::consts::PI / 1e-5) as i64;
         let (e, x) =
             worst((0..=n).map(|i| (-4.0 * core::f64::consts::PI + i as f64 * 1e-5) as f32));
         eprintln!("joint range: worst {e} ulp at {x}");
-        assert!(e <= 1.6, "{e} ulp at {x}");
+        assert!(e <= 0.9, "{e} ulp at {x}");
     }
 
     #[test]
-    fn within_2_01_ulp_for_every_exponent() {
+    fn within_1_53_ulp_for_every_exponent() {
         // A xorshift over the bit patterns of finite floats, both signs.
         let mut s: u32 = 0x1234_5678;
         let xs = core::iter::from_fn(move || {
@@ -218,7 +218,7 @@ mod tests {
         .take(2_000_000);
         let (e, x) = worst(xs);
         eprintln!("every exponent: worst {e} ulp at {x:e}");
-        assert!(e <= 2.05, "{e} ulp at {x:e}");
+        assert!(e <= 1.6, "{e} ulp at {x:e}");
         // Exact multiples of large powers of two and the largest float.
         let (e, x) = worst(
             [
@@ -245,20 +245,5 @@ mod tests {
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
         assert_eq!(sin(1e-20), 1e-20);
         assert_eq!(sin(-0.0).to_bits(), (-0.0f32).to_bits());
-    }
-}
-#[cfg(test)]
-mod probe {
-    extern crate std;
-    #[test]
-    fn probe() {
-        let x: f32 = 3.870_579_5;
-        let (s, c) = super::sin_cos(x);
-        let xd = f64::from(x);
-        let (q, r, lo) = super::reduce(x);
-        std::eprintln!("q {q} r {r:e} lo {lo:e} exact r {:e}", xd - 2.0 * core::f64::consts::PI / 2.0 * 2.0 / 2.0 * 1.0 - 0.0);
-        std::eprintln!("s {s:e} exact {:e} c {c:e} exact {:e}", xd.sin(), xd.cos());
-        std::eprintln!("sin_poly {:e} exact {:e}", super::sin_poly(r), f64::from(r).sin());
-        std::eprintln!("cos_poly {:e} exact {:e}", super::cos_poly(r), f64::from(r).cos());
     }
 }
