@@ -62,7 +62,8 @@ fn reduce_large(ax: f32) -> (u32, f32) {
     // Bits of 2/π before `start` multiply m·2^e into multiples of 4: drop them.
     let start = (exponent - 1).max(1) as u32;
     // x·2/π ≈ m · window · 2^(e − start + 1 − 96): a fixed-point number with
-    // `fraction` bits after the point (at least 94: exponent ≥ 1 here).
+    // `fraction` bits after the point: 94 for e ≥ 2, 96 − e below it, so at most 115
+    // for |x| ≥ 25.9 (e ≥ −19), and `product` < 2^120.
     let product = m * window(start);
     let fraction = (96 + start as i32 - 1 - exponent) as u32;
     let quadrant = ((product >> fraction) & 3) as u32;
