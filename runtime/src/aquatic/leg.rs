@@ -6,7 +6,7 @@
 
 use core::fmt;
 
-use crate::{DragMode, Hydrodynamics, Kinematics, Real};
+use crate::{DragMode, Hydrodynamics, Kinematics, Plant, Real};
 
 /// Joints per leg, in the canonical order hip, knee, ankle (E22).
 pub const LEG_JOINTS: usize = 3;
@@ -128,8 +128,11 @@ impl fmt::Display for LegError {
 /// alike in the plane: their origins may differ only along the plane's normal (kong7's
 /// hip joints lie beside the HAT's origin), so that the pelvis frame's in-plane motion is
 /// the swing base's.
+///
+/// The plane's geometry is held in the models' scalar, converted once when the leg is
+/// built, so a tick converts no `f64` (which a Cortex-M4F would emulate).
 #[derive(Clone, Debug)]
-pub struct Leg<W, S, const NW: usize, const NS: usize> {
+pub struct Leg<W: Plant, S, const NW: usize, const NS: usize> {
     swing: W,
     stance: S,
     swing_joint: [usize; LEG_JOINTS],
@@ -137,12 +140,12 @@ pub struct Leg<W, S, const NW: usize, const NS: usize> {
     stance_joint: [usize; LEG_JOINTS],
     pelvis_pose: usize,
     pelvis_jacobian: usize,
-    axes: [[f64; 3]; 3],
-    pelvis_zero: [f64; 3],
+    axes: [[W::Real; 3]; 3],
+    pelvis_zero: [W::Real; 3],
     /// The base's forward axis in the pelvis frame at the zero pose (`R₀ᵀ f`).
-    forward_in_pelvis: [f64; 3],
+    forward_in_pelvis: [W::Real; 3],
     /// `normal × forward`: the direction a pitch turns the forward axis towards.
-    turned_towards: [f64; 3],
+    turned_towards: [W::Real; 3],
 }
 
 /// `a[i] = v`, nothing out of range (indices are checked when a [`Leg`] is built; this
@@ -158,8 +161,12 @@ fn take<T: Real, const N: usize>(a: &[T; N], i: usize) -> T {
     a.get(i).copied().unwrap_or(T::zero())
 }
 
-fn dot<T: Real>(a: &[T; 3], b: &[f64; 3]) -> T {
-    a[0] * T::lit(b[0]) + a[1] * T::lit(b[1]) + a[2] * T::lit(b[2])
+fn dot<T: Real>(a: &[T; 3], b: &[T; 3]) -> T {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn real3<T: Real>(v: [f64; 3]) -> [T; 3] {
+    v.map(T::lit)
 }
 
 impl<W, S, const NW: usize, const NS: usize> Leg<W, S, NW, NS>
@@ -242,14 +249,10 @@ where
             stance_joint,
             pelvis_pose,
             pelvis_jacobian,
-            axes,
-            pelvis_zero: [
-                zero[0][3].to_f64(),
-                zero[1][3].to_f64(),
-                zero[2][3].to_f64(),
-            ],
-            forward_in_pelvis,
-            turned_towards,
+            axes: axes.map(real3),
+            pelvis_zero: [zero[0][3], zero[1][3], zero[2][3]],
+            forward_in_pelvis: real3(forward_in_pelvis),
+            turned_towards: real3(turned_towards),
         })
     }
 
@@ -312,13 +315,9 @@ where
         // The base's forward axis as the pelvis carries it, `R R₀ᵀ f`; a pitch θ about
         // the normal turns it to `f cos θ + (n × f) sin θ`.
         let f0 = self.forward_in_pelvis;
-        let turned: [W::Real; 3] = core::array::from_fn(|r| {
-            pose[r][0] * W::Real::lit(f0[0])
-                + pose[r][1] * W::Real::lit(f0[1])
-                + pose[r][2] * W::Real::lit(f0[2])
-        });
-        let offset: [W::Real; 3] =
-            core::array::from_fn(|r| pose[r][3] - W::Real::lit(self.pelvis_zero[r]));
+        let turned: [W::Real; 3] =
+            core::array::from_fn(|r| pose[r][0] * f0[0] + pose[r][1] * f0[1] + pose[r][2] * f0[2]);
+        let offset: [W::Real; 3] = core::array::from_fn(|r| pose[r][3] - self.pelvis_zero[r]);
         let row = |r: usize| (0..NS).fold(zero, |s, i| s + jac[r][i] * qd[i]);
         let omega = [row(0), row(1), row(2)];
         let v = [row(3), row(4), row(5)];
