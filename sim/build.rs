@@ -34,13 +34,7 @@ fn main() {
     let mut pairs: std::collections::BTreeSet<(String, Option<String>)> = Default::default();
     for file in &files {
         println!("cargo:rerun-if-changed={}", file.display());
-        let loaded = match description::load_scenario(file) {
-            Ok(l) => l,
-            Err(e) => {
-                eprintln!("{e}");
-                std::process::exit(1);
-            }
-        };
+        let loaded = or_exit(description::load_scenario(file));
         if let Some(p) = &loaded.loaded.patient_file {
             println!("cargo:rerun-if-changed={}", p.display());
         }
@@ -71,13 +65,7 @@ fn main() {
                     None => None,
                     Some(path) => {
                         println!("cargo:rerun-if-changed={}", path.display());
-                        let system = match description::load_system(path) {
-                            Ok(s) => s,
-                            Err(e) => {
-                                eprintln!("{e}");
-                                std::process::exit(1);
-                            }
-                        };
+                        let system = or_exit(description::load_system(path));
                         let name = format!("{}_filter", system.name);
                         if let Some(other) = filters.get(&name) {
                             if other.source != system.source {
@@ -135,28 +123,28 @@ fn main() {
     index.push_str("            _ => None,\n        }\n    };\n}\n");
     aquatic_plants(&out_dir, &mut index, aquatic);
     standing_plants(&out_dir, &mut index, standing, filters, pairs);
-    let index_path = Path::new(&out_dir).join("plants.rs");
-    if let Err(e) = exodyn_codegen::generate::write_if_changed(&index_path, &index) {
-        eprintln!("{e}");
-        std::process::exit(1);
-    }
+    write_module(&out_dir, "plants", &index);
 }
 
 /// Generates `model` into `OUT_DIR/<module>.rs` (rewritten only if it changed); a
 /// failure ends the build with the generator's message.
 fn emit(out_dir: &str, module: &str, model: &description::Model) {
-    let generated = match exodyn_codegen::generate(model, &Default::default()) {
-        Ok(g) => g,
-        Err(e) => {
-            eprintln!("{e}");
-            std::process::exit(1);
-        }
-    };
+    let generated = or_exit(exodyn_codegen::generate(model, &Default::default()));
+    write_module(out_dir, module, &generated.code);
+}
+
+/// Writes `code` into `OUT_DIR/<module>.rs` (only if it changed), or ends the build.
+fn write_module(out_dir: &str, module: &str, code: &str) {
     let path = Path::new(out_dir).join(format!("{module}.rs"));
-    if let Err(e) = exodyn_codegen::generate::write_if_changed(&path, &generated.code) {
+    or_exit(exodyn_codegen::generate::write_if_changed(&path, code));
+}
+
+/// The value, or the build ends with the error's message.
+fn or_exit<T, E: std::fmt::Display>(result: Result<T, E>) -> T {
+    result.unwrap_or_else(|e| {
         eprintln!("{e}");
-        std::process::exit(1);
-    }
+        std::process::exit(1)
+    })
 }
 
 /// The aquatic models: each generated with its sub-models, the table `AQUATIC` (module,
@@ -237,19 +225,11 @@ fn standing_plants(
         ));
     }
     for (module, system) in &filters {
-        let generated = match exodyn_codegen::generate::generate_system(system, &Default::default())
-        {
-            Ok(g) => g,
-            Err(e) => {
-                eprintln!("{e}");
-                std::process::exit(1);
-            }
-        };
-        let path = Path::new(out_dir).join(format!("{module}.rs"));
-        if let Err(e) = exodyn_codegen::generate::write_if_changed(&path, &generated.code) {
-            eprintln!("{e}");
-            std::process::exit(1);
-        }
+        let generated = or_exit(exodyn_codegen::generate::generate_system(
+            system,
+            &Default::default(),
+        ));
+        write_module(out_dir, module, &generated.code);
         index.push_str(&format!(
             "/// The filter `{}` ({}).\n{allow}\npub mod {module} {{\n    include!(concat!(env!(\"OUT_DIR\"), \"/{module}.rs\"));\n}}\nimpl crate::FilterSystem for {module}::System<f64> {{\n    fn period(&self) -> f64 {{\n        {module}::PERIOD\n    }}\n    fn set(&mut self, name: &str, value: f64) -> bool {{\n        match {module}::PARAMETER_NAMES.iter().position(|n| *n == name) {{\n            Some(i) => {{\n                self.p[i] = value;\n                true\n            }}\n            None => false,\n        }}\n    }}\n}}\n",
             system.name, system.source

@@ -154,17 +154,7 @@ fn the_sensors_are_the_filters_measurement_model_at_the_true_state() {
             shoulder_moment: 20.0 * g.normal(),
             robot: [50.0 * g.normal(), 300.0 + 100.0 * g.normal()],
         };
-        let passive = body.passive(&q, &qd);
-        let js = body.jacobian(2, body.shoulders, &q);
-        let jh = body.jacobian(2, (0.0, 0.0), &q);
-        let tau: [f64; 3] = std::array::from_fn(|i| {
-            passive[i]
-                + js[0][i] * loads.shoulder[0]
-                + js[1][i] * loads.shoulder[1]
-                + loads.shoulder_moment
-                + jh[0][i] * loads.robot[0]
-                + jh[1][i] * loads.robot[1]
-        });
+        let (tau, passive) = standing::generalised_forces(&body, &q, &qd, &loads);
         let qdd = plant.forward_dynamics(&q, &qd, &tau).expect("finite");
         let s = standing::sense(&body, &q, &qd, &qdd, &loads, passive[2]);
         let h = filter.h(&s.truth, &standing::inputs(&s.z));

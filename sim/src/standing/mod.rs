@@ -229,6 +229,25 @@ pub struct Loads {
     pub robot: [f64; 2],
 }
 
+/// The generalised forces on the chain (ankle, knee, hip), and the passive part of
+/// them: the legs' passive moments, `J_shᵀ F_sh` with the shoulder moment on every
+/// coordinate (the trunk's angle is their sum), and `J_hipᵀ F_robo`.
+pub fn generalised_forces(
+    body: &Body,
+    q: &[f64; 3],
+    qd: &[f64; 3],
+    loads: &Loads,
+) -> ([f64; 3], [f64; 3]) {
+    let passive = body.passive(q, qd);
+    let js = body.jacobian(2, body.shoulders, q);
+    let jh = body.jacobian(2, (0.0, 0.0), q);
+    let (f, m, r) = (loads.shoulder, loads.shoulder_moment, loads.robot);
+    let tau = std::array::from_fn(|i| {
+        passive[i] + js[0][i] * f[0] + js[1][i] * f[1] + m + jh[0][i] * r[0] + jh[1][i] * r[1]
+    });
+    (tau, passive)
+}
+
 /// What the filter's sensors read (S28, S36), noise-free: the hip loads from the HAT's
 /// Newton–Euler balance, which is what inverse dynamics of the legs from the ankle's
 /// reaction gives (the chain's balance makes the two equal), and the hip moment the
@@ -380,17 +399,7 @@ where
             robot,
         };
         // Generalised forces: passive (continuous in RK4 below), arms, support.
-        let js = body.jacobian(2, body.shoulders, &q);
-        let jh = body.jacobian(2, (0.0, 0.0), &q);
-        let external: [f64; 3] = std::array::from_fn(|i| {
-            js[0][i] * shoulder[0]
-                + js[1][i] * shoulder[1]
-                + shoulder_moment
-                + jh[0][i] * robot[0]
-                + jh[1][i] * robot[1]
-        });
-        let passive = body.passive(&q, &qd);
-        let tau: [f64; 3] = std::array::from_fn(|i| external[i] + passive[i]);
+        let (tau, passive) = generalised_forces(body, &q, &qd, &loads);
         let Some(qdd) = forward(&q, &qd, &tau) else {
             failed = true;
             break;
@@ -453,17 +462,7 @@ where
         // RK4 over the period, the passive moments evaluated at each stage.
         for _ in 0..sub {
             let accel = |q: &[f64; 3], qd: &[f64; 3]| -> Option<[f64; 3]> {
-                let p = body.passive(q, qd);
-                let js = body.jacobian(2, body.shoulders, q);
-                let jh = body.jacobian(2, (0.0, 0.0), q);
-                let tau: [f64; 3] = std::array::from_fn(|i| {
-                    p[i] + js[0][i] * shoulder[0]
-                        + js[1][i] * shoulder[1]
-                        + shoulder_moment
-                        + jh[0][i] * robot[0]
-                        + jh[1][i] * robot[1]
-                });
-                forward(q, qd, &tau)
+                forward(q, qd, &generalised_forces(body, q, qd, &loads).0)
             };
             let add = |a: &[f64; 3], b: &[f64; 3], s: f64| -> [f64; 3] {
                 std::array::from_fn(|i| a[i] + s * b[i])

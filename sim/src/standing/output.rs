@@ -234,6 +234,21 @@ pub fn markdown(scenario: &Scenario, st: &Standing, runs: &[StandingRun]) -> Str
     md
 }
 
+/// One run's curve of `pick` against time, labelled `label` (non-finite samples, such
+/// as a missing estimate, left out).
+fn curve(run: &StandingRun, label: &str, pick: &dyn Fn(&Sample) -> f64) -> Curve {
+    Curve {
+        label: label.to_string(),
+        stable: run.findings.stood,
+        points: run
+            .samples
+            .iter()
+            .map(|s| (s.t, pick(s)))
+            .filter(|p| p.1.is_finite())
+            .collect(),
+    }
+}
+
 /// Draws the figures the scenario asks for (all when it names none) into `dir`; returns
 /// the files written.
 ///
@@ -251,22 +266,12 @@ pub fn draw(
         Some(fig) => format!("{fig}: {what}"),
         None => format!("{}: {what}", scenario.name),
     };
-    let curves =
-        |pick: &dyn Fn(&Sample) -> f64, only: &dyn Fn(&StandingRun) -> bool| -> Vec<Curve> {
-            runs.iter()
-                .filter(|r| only(r))
-                .map(|r| Curve {
-                    label: r.label.clone(),
-                    stable: r.findings.stood,
-                    points: r
-                        .samples
-                        .iter()
-                        .map(|s| (s.t, pick(s)))
-                        .filter(|p| p.1.is_finite())
-                        .collect(),
-                })
-                .collect()
-        };
+    let curves = |pick: &dyn Fn(&Sample) -> f64, only: &dyn Fn(&StandingRun) -> bool| {
+        runs.iter()
+            .filter(|r| only(r))
+            .map(|r| curve(r, &r.label, pick))
+            .collect::<Vec<Curve>>()
+    };
     let all = |_: &StandingRun| true;
     let mut written = Vec::new();
     let mut figure = |kind: &str,
@@ -349,16 +354,7 @@ pub fn draw(
     if wants("filter") && st.filter.is_some() {
         let mut panels = Vec::new();
         for r in runs {
-            let series = |label: &str, pick: &dyn Fn(&Sample) -> f64| Curve {
-                label: label.to_string(),
-                stable: r.findings.stood,
-                points: r
-                    .samples
-                    .iter()
-                    .map(|s| (s.t, pick(s)))
-                    .filter(|p| p.1.is_finite())
-                    .collect(),
-            };
+            let series = |label: &str, pick: &dyn Fn(&Sample) -> f64| curve(r, label, pick);
             for (k, what) in [(1, "vertical f_z,robo"), (0, "horizontal f_y,robo")] {
                 panels.push((
                     format!("{}: {what} (N)", r.label),
