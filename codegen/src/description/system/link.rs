@@ -51,6 +51,16 @@ const INERTIA: [(&str, usize, usize); 6] = [
     ("yz", 1, 2),
 ];
 
+/// The index of component `a` (`x`, `y`, `z`), or what was expected.
+fn axis(a: &str) -> Result<usize, String> {
+    AXES.iter().position(|x| *x == a).ok_or_else(|| {
+        format!(
+            "`{}` is not a component: expected x, y or z",
+            crate::text::bounded(a, 20)
+        )
+    })
+}
+
 /// Reads `text` as a reference into `model`, or says what was expected.
 pub fn resolve(model: &Model, text: &str) -> Result<(LinkQuantity, f64), String> {
     let parts: Vec<&str> = text.trim().split('.').collect();
@@ -61,14 +71,6 @@ pub fn resolve(model: &Model, text: &str) -> Result<(LinkQuantity, f64), String>
         ));
     }
     let link_named = |n: &str| model.links.iter().position(|l| l.name == n);
-    let axis = |a: &str| {
-        AXES.iter().position(|x| *x == a).ok_or_else(|| {
-            format!(
-                "`{}` is not a component: expected x, y or z",
-                crate::text::bounded(a, 20)
-            )
-        })
-    };
     match parts.as_slice() {
         [name, field, rest @ ..] => {
             let field = *field;
@@ -213,14 +215,6 @@ pub fn formula_quantity(model: &Model, text: &str) -> Result<FormulaQuantity, St
     let parts: Vec<&str> = text.split('.').collect();
     let link = |n: &str| model.links.iter().position(|l| l.name == n);
     let frame = |n: &str| model.frames.iter().position(|f| f.name == n);
-    let axis = |a: &str| {
-        AXES.iter().position(|x| *x == a).ok_or_else(|| {
-            format!(
-                "`{}` is not a component: expected x, y or z",
-                crate::text::bounded(a, 20)
-            )
-        })
-    };
     let motion = |m: &str| match m {
         "position" => Some(PointMotion::Position),
         "velocity" => Some(PointMotion::Velocity),
