@@ -1,7 +1,7 @@
 //! `no_std` runtime of exodyn: the scalar trait that generated dynamics code is written
 //! against, the model traits it implements, and what consumes them: the balance
 //! controller ([`control`]), the aquatic-therapy emulator ([`aquatic`]) and the
-//! extended Kalman filter ([`estimate`]).
+//! extended Kalman filter ([`estimate`]). [`safety`] stands between them and the actuators.
 //!
 //! Nothing here allocates or panics; the crate builds for `thumbv7em-none-eabihf`.
 //!
@@ -23,6 +23,7 @@ pub mod estimate;
 pub mod linalg;
 mod model;
 mod real;
+pub mod safety;
 mod trig32;
 
 pub use model::{
