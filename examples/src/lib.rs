@@ -86,8 +86,10 @@ pub type BalanceF32 = BalanceController<cass5::Model<f32>, 5>;
 /// The controller with the generated LQR gains (`cass5::lqr`, the thesis's weights),
 /// full authority, and each actuator limited to `tau_max` N·m on the total torque, two
 /// actuators (one per leg) on every merged joint (E60's default reading).
-pub fn balance_controller_f32(tau_max: f32) -> BalanceF32 {
-    let model = cass5::Model::<f32>::new();
+pub fn balance_controller<T: exodyn_runtime::linalg::Scalar>(
+    tau_max: T,
+) -> BalanceController<cass5::Model<T>, 5> {
+    let model = cass5::Model::<T>::new();
     let gains = BalanceGains::from_lqr(&model.lqr_split_stiffness(), &model.lqr_kd());
     let mut c = BalanceController::new(model, gains);
     c.set_saturation(Some(Saturation::per_leg(
@@ -96,6 +98,11 @@ pub fn balance_controller_f32(tau_max: f32) -> BalanceF32 {
         &[2; 5],
     )));
     c
+}
+
+/// [`balance_controller`] in `f32`, as a Cortex-M4F runs it.
+pub fn balance_controller_f32(tau_max: f32) -> BalanceF32 {
+    balance_controller(tau_max)
 }
 
 /// One control period of the firmware's loop (1 kHz): the measured joint angles and
@@ -223,14 +230,16 @@ pub fn pdrama_filter<T: exodyn_runtime::linalg::Scalar>() -> PdramaEkf<T> {
 }
 
 /// One 0.5 ms step of the PDRAMA filter (Kamnik S29–S31): predict with the measured
-/// shoulder and hip loads `u`, update with the nine measurements `z` (all present);
-/// returns the estimated support force `(f_y, f_z)` (N), the robot's force reference.
+/// shoulder and hip loads `u`, update with the nine measurements `z` (all present) one
+/// at a time (`R` is diagonal, so this equals the batch update in exact arithmetic, at
+/// a fifth of its cost on the Cortex-M4F: BENCHMARKS.md); returns the estimated support
+/// force `(f_y, f_z)` (N), the robot's force reference.
 #[no_mangle]
 #[inline(never)]
 pub fn exodyn_pdrama_step_f32(filter: &mut PdramaEkf<f32>, z: &[f32; 9], u: &[f32; 6]) -> [f32; 2] {
     let system = pdrama::System::<f32>::new();
     filter.predict(&system, u);
-    filter.update_batch(&system, z, u, &[true; 9]);
+    filter.update_sequential(&system, z, u, &[true; 9]);
     let x = filter.state();
     [x[5], x[6]]
 }

@@ -115,7 +115,7 @@ pub trait Real:
 }
 
 macro_rules! impl_real {
-    ($t:ty, $sin:path, $cos:path, $sincos:path, $tan:ident, $sqrt:ident, $tanh:ident,
+    ($t:ty, $sin:path, $cos:path, $sincos:path, $tan:ident, $sqrt:path, $tanh:ident,
      $fabs:ident, $fmin:ident, $fmax:ident, $atan2:ident, $exp:ident, $log:ident) => {
         impl Real for $t {
             #[inline(always)]
@@ -144,7 +144,7 @@ macro_rules! impl_real {
             }
             #[inline(always)]
             fn sqrt(self) -> Self {
-                libm::$sqrt(self)
+                $sqrt(self)
             }
             #[inline(always)]
             fn tanh(self) -> Self {
@@ -192,13 +192,45 @@ macro_rules! impl_real {
     };
 }
 
+/// The correctly rounded `f32` square root. On a hard-float Arm target the FPU's
+/// `vsqrt.f32` (14 cycles on a Cortex-M4F, 5 instructions with the register moves; 12
+/// executed per call against 55 for `libm`'s `sqrtf`, which computes in integers there:
+/// BENCHMARKS.md, "Firmware"). Both are correctly rounded (IEEE 754; NaN for negative
+/// input).
+#[inline(always)]
+fn sqrt_f32(x: f32) -> f32 {
+    #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
+    {
+        let mut bits = x.to_bits();
+        // SAFETY: FPU register s0 is saved and restored around the instruction (Rust's
+        // `sreg` operands need the `vfp2` feature, which single-precision targets lack);
+        // no memory but the pushed word is touched.
+        unsafe {
+            core::arch::asm!(
+                "vpush {{s0}}",
+                "vmov s0, {x}",
+                "vsqrt.f32 s0, s0",
+                "vmov {x}, s0",
+                "vpop {{s0}}",
+                x = inout(reg) bits,
+                options(nomem),
+            );
+        }
+        f32::from_bits(bits)
+    }
+    #[cfg(not(all(target_arch = "arm", target_abi = "eabihf")))]
+    {
+        libm::sqrtf(x)
+    }
+}
+
 impl_real!(
     f64,
     libm::sin,
     libm::cos,
     libm::sincos,
     tan,
-    sqrt,
+    libm::sqrt,
     tanh,
     fabs,
     fmin,
@@ -208,14 +240,15 @@ impl_real!(
     log
 );
 // Sine and cosine in single precision only (`trig32`): `libm`'s evaluate in `f64`,
-// which a Cortex-M4F emulates in software.
+// which a Cortex-M4F emulates in software. The square root is the FPU's where there is
+// one (`sqrt_f32`).
 impl_real!(
     f32,
     crate::trig32::sin,
     crate::trig32::cos,
     crate::trig32::sin_cos,
     tanf,
-    sqrtf,
+    sqrt_f32,
     tanhf,
     fabsf,
     fminf,

@@ -44,12 +44,13 @@ const FRAC_2_PI: f32 = core::f32::consts::FRAC_2_PI;
 /// 96 bits of `2/π` starting at bit `start` (bit 1 is the first after the point).
 fn window(start: u32) -> u128 {
     let word = |i: u32| -> u128 { TWO_OVER_PI.get(i as usize).copied().map_or(0, u128::from) };
-    let first = (start - 1) / 32;
-    let shift = (start - 1) % 32;
+    // `start ≥ 1` (the caller's `max(1)`); wrapping operations carry no overflow check.
+    let first = start.wrapping_sub(1) / 32;
+    let shift = start.wrapping_sub(1) % 32;
     // Four words hold the 96 bits wherever they start.
     let mut bits: u128 = 0;
     for k in 0..4 {
-        bits = (bits << 32) | word(first + k);
+        bits = (bits << 32) | word(first.wrapping_add(k));
     }
     (bits << shift) >> 32
 }
@@ -64,14 +65,16 @@ fn reduce_large(ax: f32) -> (u32, f32) {
     // x·2/π ≈ m · window · 2^(e − start + 1 − 96): a fixed-point number with
     // `fraction` bits after the point: 94 for e ≥ 2, 96 − e below it, so at most 115
     // for |x| ≥ 25.9 (e ≥ −19), and `product` < 2^120.
-    let product = m * window(start);
-    let fraction = (96 + start as i32 - 1 - exponent) as u32;
-    let quadrant = ((product >> fraction) & 3) as u32;
+    // Every bound is stated above: wrapping operations (no overflow checks) change no
+    // result.
+    let product = m.wrapping_mul(window(start));
+    let fraction = (start as i32).wrapping_add(95).wrapping_sub(exponent) as u32;
+    let quadrant = (product.wrapping_shr(fraction) & 3) as u32;
     // The 64 bits after the point, as a signed offset from the nearest quadrant.
-    let below = product << (128 - fraction);
+    let below = product.wrapping_shl(128u32.wrapping_sub(fraction));
     let frac = (below >> 64) as u64;
     let (quadrant, offset) = if frac >= 1 << 63 {
-        ((quadrant + 1) & 3, frac as i64)
+        (quadrant.wrapping_add(1) & 3, frac as i64)
     } else {
         (quadrant, frac as i64)
     };

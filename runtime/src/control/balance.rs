@@ -342,7 +342,7 @@ where
 fn clip<T: Scalar, const N: usize>(v: &Vector<T, N>, limits: &Vector<T, N>) -> (Vector<T, N>, u32) {
     let mut out = *v;
     let mut mask = 0u32;
-    for (i, (x, &lim)) in out.iter_mut().zip(limits.iter()).enumerate() {
+    for (i, (x, &lim)) in (0..N).zip(out.iter_mut().zip(limits.iter())) {
         let lim = Real::abs(lim);
         if *x > lim {
             *x = lim;

@@ -10,15 +10,20 @@
 //!   innovation passes the gate (`ν² / S_jj` per measurement in the sequential update,
 //!   `νᵀ S⁻¹ ν` over the set in the batch update); every rejection is counted in
 //!   [`EkfStats`] and leaves the state untouched;
-//! - if `P` is no longer positive definite (a failed Cholesky factorisation, a
-//!   non-finite entry) it is reset to the initial covariance and the event counted; a
-//!   non-finite prediction leaves state and covariance as they were.
+//! - the sequential update is written for firmware: a measurement with `P h = 0`
+//!   carries no information and changes nothing, and the
+//!   Joseph form of a scalar update is evaluated as `P − (k wᵀ + w kᵀ)`, `w = P h −
+//!   (s/2) k` (`O(N²)`; algebraically the Joseph form for any `k`, so an error in `k`
+//!   still changes `P` only to second order);
+//! - if `P` is no longer positive definite (a failed `L D Lᵀ` factorisation, a
+//!   non-finite entry) it is reset to the initial covariance and the event counted: at
+//!   the end of every measurement update, whatever it did, and at the start of a time
+//!   update that follows another without an update between (one factorisation per
+//!   cycle); a non-finite prediction leaves state and covariance as they were.
 //!
 //! `N` states, `M` measurements, `U` inputs.
 
-use nalgebra::Cholesky;
-
-use crate::linalg::{all_finite, from_rows, Matrix, Scalar, Vector};
+use crate::linalg::{all_finite, from_rows, Ldlt, Matrix, Scalar, Vector};
 use crate::Real;
 
 /// A discrete-time system `x_{k+1} = f(x_k, u_k)`, `z_k = h(x_k, u_k)` with its state
@@ -39,7 +44,8 @@ pub trait EkfModel<const N: usize, const M: usize, const U: usize> {
 /// What the filter has done and refused to do since it was built.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct EkfStats<const M: usize> {
-    /// Time updates applied.
+    /// Time updates applied. Every counter saturates at `u32::MAX` (24 days at 2 kHz)
+    /// rather than wrap.
     pub predictions: u32,
     /// Time updates refused (a non-finite `f`, `F` or result).
     pub failed_predictions: u32,
@@ -95,6 +101,8 @@ pub struct Ekf<T: Scalar, const N: usize, const M: usize> {
     r_diagonal: bool,
     gate: Option<T>,
     stats: EkfStats<M>,
+    /// Whether `p` was predicted and not yet checked for positive definiteness.
+    unchecked: bool,
 }
 
 fn symmetrise<T: Scalar, const N: usize>(p: &Matrix<T, N, N>) -> Matrix<T, N, N> {
@@ -123,6 +131,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
                 gated: [0; M],
                 recoveries: 0,
             },
+            unchecked: false,
         }
     }
 
@@ -148,7 +157,8 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         self.x.into()
     }
 
-    /// The error covariance.
+    /// The error covariance (after [`predict`](Self::predict), not yet checked for
+    /// positive definiteness: the next update checks it).
     pub fn covariance(&self) -> &Matrix<T, N, N> {
         &self.p
     }
@@ -177,38 +187,47 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     /// Adds one to each counter whose measurement was admissible.
     fn count(counters: &mut [u32; M], admissible: &[bool; M]) {
         for (c, &a) in counters.iter_mut().zip(admissible) {
-            *c += u32::from(a);
+            *c = c.saturating_add(u32::from(a));
         }
     }
 
     /// Resets the covariance to its initial value if it is not positive definite.
     fn recover(&mut self) -> bool {
-        let healthy = all_finite(&self.p) && Cholesky::new(self.p).is_some();
+        self.unchecked = false;
+        let healthy = all_finite(&self.p) && Ldlt::new(&self.p).is_some();
         if !healthy {
             self.p = self.p0;
-            self.stats.recoveries += 1;
+            self.stats.recoveries = self.stats.recoveries.saturating_add(1);
         }
         !healthy
     }
 
     /// The time update with input `u`. Returns `false` (and changes nothing) when `f`,
     /// `F` or the predicted covariance is not finite.
+    ///
+    /// The predicted covariance is checked for positive definiteness by the next
+    /// measurement update, or, if another prediction comes first, by that prediction
+    /// before it propagates it: one factorisation per filter cycle.
     pub fn predict<S, const U: usize>(&mut self, model: &S, u: &[T; U]) -> bool
     where
         S: EkfModel<N, M, U, Real = T>,
     {
+        if self.unchecked {
+            self.recover();
+        }
         let x: [T; N] = self.x.into();
         let fx = Vector::from(model.f(&x, u));
         let f = from_rows(&model.f_jacobian(&x, u));
+        // (F P) Fᵀ + Q, symmetrised: exactly symmetric whatever the rounding.
         let p = symmetrise(&(f * self.p * f.transpose() + self.q));
         if !(all_finite(&fx) && all_finite(&p)) {
-            self.stats.failed_predictions += 1;
+            self.stats.failed_predictions = self.stats.failed_predictions.saturating_add(1);
             return false;
         }
         self.x = fx;
         self.p = p;
-        self.stats.predictions += 1;
-        self.recover();
+        self.stats.predictions = self.stats.predictions.saturating_add(1);
+        self.unchecked = true;
         true
     }
 
@@ -218,9 +237,9 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         let mut ok = [false; M];
         for j in 0..M {
             if !mask[j] {
-                self.stats.masked[j] += 1;
+                self.stats.masked[j] = self.stats.masked[j].saturating_add(1);
             } else if !Real::is_finite(z[j]) {
-                self.stats.non_finite[j] += 1;
+                self.stats.non_finite[j] = self.stats.non_finite[j].saturating_add(1);
             } else {
                 ok[j] = true;
             }
@@ -267,6 +286,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         let zero = <T as Real>::zero();
         let mut report = UpdateReport::nothing();
         let Some((ok, hx, h)) = self.linearise(model, z, u, mask) else {
+            report.recovered = self.recover();
             return report;
         };
         // Linearised about the prediction: the innovation of measurement j after the
@@ -276,28 +296,51 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
             if !ok[j] {
                 continue;
             }
+            // Written with nalgebra's products: hand-written loops skipping h's zeros
+            // were miscompiled by rustc 1.95 for x86-64 at opt-level 3 (the firmware
+            // check's bit-for-bit comparison with the Cortex-M4F caught it; BENCHMARKS.md).
             let hj = h.row(j).transpose();
-            let ph = self.p * hj;
-            let s = hj.dot(&ph) + self.r[(j, j)];
+            // P h over h's non-zero entries (generated Jacobian rows are sparse).
+            let mut ph = Vector::<T, N>::zeros();
+            for (c, &hc) in (0..N).zip(hj.iter()) {
+                if hc != zero {
+                    ph.axpy(hc, &self.p.column(c), <T as Real>::one());
+                }
+            }
+            let hph = hj.dot(&ph);
+            let hdx = hj.dot(&(self.x - prior));
+            let s = hph + self.r[(j, j)];
             if !(Real::is_finite(s) && s > zero) {
-                self.stats.non_finite[j] += 1;
+                self.stats.non_finite[j] = self.stats.non_finite[j].saturating_add(1);
                 continue;
             }
-            let nu = z[j] - hx[j] - hj.dot(&(self.x - prior));
+            let nu = z[j] - hx[j] - hdx;
             let nis = nu * nu / s;
             report.nis[j] = nis;
             if self.refuses(nis) {
-                self.stats.gated[j] += 1;
+                self.stats.gated[j] = self.stats.gated[j].saturating_add(1);
                 continue;
             }
-            let k = ph / s;
-            let ikh = Matrix::<T, N, N>::identity() - k * hj.transpose();
-            self.p =
-                symmetrise(&(ikh * self.p * ikh.transpose() + k * k.transpose() * self.r[(j, j)]));
-            self.x += k * nu;
             report.used[j] = true;
             report.innovation[j] = nu;
-            self.stats.used[j] += 1;
+            self.stats.used[j] = self.stats.used[j].saturating_add(1);
+            if ph.iter().all(|v| *v == zero) {
+                // k = 0: neither the state nor the covariance changes.
+                continue;
+            }
+            let inverse = <T as Real>::one() / s;
+            let k = ph * inverse;
+            // (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ = P − k phᵀ − ph kᵀ + s k kᵀ
+            //   = P − (k wᵀ + w kᵀ) with w = ph − (s/2) k, for any k.
+            let half_s = s * <T as Real>::lit(0.5);
+            let w = ph - k * half_s;
+            // In place on the lower triangle (nalgebra's symmetric rank-one updates),
+            // then mirrored: P stays exactly symmetric.
+            let minus_one = -<T as Real>::one();
+            self.p.syger(minus_one, &k, &w, <T as Real>::one());
+            self.p.syger(minus_one, &w, &k, <T as Real>::one());
+            self.p.fill_upper_triangle_with_lower_triangle();
+            self.x += k * nu;
         }
         report.recovered = self.recover();
         report
@@ -318,9 +361,11 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         let zero = <T as Real>::zero();
         let mut report = UpdateReport::nothing();
         let Some((ok, hx, mut h)) = self.linearise(model, z, u, mask) else {
+            report.recovered = self.recover();
             return report;
         };
         if !ok.iter().any(|&b| b) {
+            report.recovered = self.recover();
             return report;
         }
         // Measurements not used: a zero row of H, a zero innovation and an uncorrelated
@@ -339,15 +384,17 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         }
         let hp = h * self.p;
         let s = hp * h.transpose() + r;
-        let Some(chol) = Cholesky::new(s) else {
+        let Some(chol) = Ldlt::new(&s) else {
             Self::count(&mut self.stats.non_finite, &ok);
+            report.recovered = self.recover();
             return report;
         };
-        let s_inv_nu = chol.solve(&nu);
+        let s_inv_nu = chol.solve_vector(&nu);
         let nis = nu.dot(&s_inv_nu);
         report.nis[0] = nis;
         if self.refuses(nis) {
             Self::count(&mut self.stats.gated, &ok);
+            report.recovered = self.recover();
             return report;
         }
         // K = P Hᵀ S⁻¹, from S Kᵀ = H P.
@@ -365,7 +412,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
             if ok[j] {
                 report.used[j] = true;
                 report.innovation[j] = nu[j];
-                self.stats.used[j] += 1;
+                self.stats.used[j] = self.stats.used[j].saturating_add(1);
             }
         }
         report.recovered = self.recover();
