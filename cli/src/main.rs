@@ -14,7 +14,7 @@ use exodyn_codegen::demo::TwoLinkPendulum;
 use exodyn_codegen::description::{self, chain_yaml, ChainAxes, Diagnostics, Loaded, Model};
 use exodyn_codegen::evaluate::{self, EvalError};
 use exodyn_codegen::generate::{
-    generate, write_crate, write_files, write_if_changed, CrateOptions, Options,
+    generate, write_crate, write_files, write_if_changed, CrateOptions, Options, RuntimeDependency,
 };
 use exodyn_codegen::{report, text, urdf, GenerateError};
 
@@ -52,10 +52,16 @@ enum Command {
         /// module.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
-        /// Path of the exodyn-runtime crate the standalone crate depends on (default:
-        /// this workspace's runtime/, relative to DIR).
-        #[arg(long, value_name = "PATH", requires = "out")]
-        runtime: Option<String>,
+        /// Depend on the exodyn-runtime crate at PATH, written into Cargo.toml as given
+        /// (relative to DIR, or absolute), instead of on exodyn-runtime of this version
+        /// from crates.io (the default): for development and CI against a source tree.
+        #[arg(
+            long = "runtime-path",
+            alias = "runtime",
+            value_name = "PATH",
+            requires = "out"
+        )]
+        runtime_path: Option<String>,
     },
     /// Segment masses, centres of mass and inertias the model takes from its patient,
     /// with their sources.
@@ -258,8 +264,8 @@ fn run(command: Command, out: &mut Out) -> Result<(), Failure> {
         Command::Generate {
             model,
             out: dir,
-            runtime,
-        } => generate_command(&model, dir.as_deref(), runtime, out),
+            runtime_path,
+        } => generate_command(&model, dir.as_deref(), runtime_path, out),
         Command::Anthropometry { model, json } => anthropometry(&model, json, out),
         Command::Ops(m) => ops(&m, out),
         Command::Lqr {
@@ -436,7 +442,7 @@ fn anthropometry(a: &ModelArgs, json: bool, out: &mut Out) -> Result<(), Failure
 fn generate_command(
     a: &ModelArgs,
     dir: Option<&Path>,
-    runtime: Option<String>,
+    runtime_path: Option<String>,
     out: &mut Out,
 ) -> Result<(), Failure> {
     if dir.is_some_and(|d| d.as_os_str().is_empty()) {
@@ -449,8 +455,11 @@ fn generate_command(
     let Some(dir) = dir else {
         return out.write(&generated.code);
     };
-    let options = CrateOptions {
-        runtime_path: runtime.unwrap_or_else(|| default_runtime_path(dir)),
+    let options = match runtime_path {
+        Some(path) => CrateOptions {
+            runtime: RuntimeDependency::Path(path),
+        },
+        None => CrateOptions::default(),
     };
     write_crate(&model, &generated, dir, &options).map_err(generate_failure)?;
     out.write(&format!(
@@ -458,50 +467,6 @@ fn generate_command(
         model.name.replace('_', "-"),
         text::one_line(&dir.display().to_string())
     ))
-}
-
-/// This workspace's `runtime/` as a path relative to `out` when both can be resolved.
-fn default_runtime_path(out: &Path) -> String {
-    let runtime = Path::new(env!("CARGO_MANIFEST_DIR")).join("../runtime");
-    let Ok(runtime) = runtime.canonicalize() else {
-        return runtime.display().to_string();
-    };
-    // The output directory may not exist yet: resolve its nearest existing ancestor.
-    let absolute = if out.is_absolute() {
-        out.to_path_buf()
-    } else {
-        match std::env::current_dir() {
-            Ok(cwd) => cwd.join(out),
-            Err(_) => return runtime.display().to_string(),
-        }
-    };
-    let mut existing = absolute.as_path();
-    let mut rest = Vec::new();
-    while existing.canonicalize().is_err() {
-        match (existing.parent(), existing.file_name()) {
-            (Some(p), Some(name)) => {
-                rest.push(name.to_os_string());
-                existing = p;
-            }
-            _ => return runtime.display().to_string(),
-        }
-    }
-    let Ok(mut out) = existing.canonicalize() else {
-        return runtime.display().to_string();
-    };
-    for name in rest.iter().rev() {
-        out.push(name);
-    }
-    let (r, o): (Vec<_>, Vec<_>) = (runtime.components().collect(), out.components().collect());
-    let common = r.iter().zip(&o).take_while(|(a, b)| a == b).count();
-    let mut rel = PathBuf::new();
-    for _ in common..o.len() {
-        rel.push("..");
-    }
-    for c in &r[common..] {
-        rel.push(c);
-    }
-    rel.display().to_string()
 }
 
 fn ops(a: &ModelArgs, out: &mut Out) -> Result<(), Failure> {

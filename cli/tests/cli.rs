@@ -125,7 +125,11 @@ fn generate_writes_a_standalone_crate() {
     ]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let cargo = std::fs::read_to_string(dir.join("Cargo.toml")).unwrap();
-    assert!(cargo.contains("exodyn-runtime = { path = "), "{cargo}");
+    // By default the runtime by version, this one's: a project outside the repository
+    // can build the crate.
+    let dependency = format!("\nexodyn-runtime = \"{}\"\n", env!("CARGO_PKG_VERSION"));
+    assert!(cargo.contains(&dependency), "{cargo}");
+    assert!(!cargo.contains("path ="), "{cargo}");
     let lib = std::fs::read_to_string(dir.join("src/lib.rs")).unwrap();
     assert!(lib.contains("#![no_std]") && lib.contains("pub mod cass5_fixed"));
     let code = std::fs::read_to_string(dir.join("src/cass5_fixed.rs")).unwrap();
@@ -133,6 +137,103 @@ fn generate_writes_a_standalone_crate() {
     // The printed module equals the written one.
     let printed = exodyn(&["generate", "descriptions/reference/cass5_fixed.yaml"]);
     assert_eq!(text(&printed.stdout), code);
+}
+
+/// `--runtime-path` (and its old name `--runtime`) writes the path form, the path as
+/// given, with the version cargo checks it against; it needs `--out`.
+#[test]
+fn generate_runtime_path_writes_the_path_form() {
+    for option in ["--runtime-path", "--runtime"] {
+        let dir = scratch(&format!("standalone_path{option}"));
+        let out = exodyn(&[
+            "generate",
+            "descriptions/reference/cass5_fixed.yaml",
+            "--out",
+            dir.to_str().unwrap(),
+            option,
+            "../../runtime",
+        ]);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let cargo = std::fs::read_to_string(dir.join("Cargo.toml")).unwrap();
+        let dependency = format!(
+            "\nexodyn-runtime = {{ path = \"../../runtime\", version = \"{}\" }}\n",
+            env!("CARGO_PKG_VERSION")
+        );
+        assert!(cargo.contains(&dependency), "{option}: {cargo}");
+    }
+    let dir = scratch("standalone_path_without_out");
+    let out = exodyn(&[
+        "generate",
+        "descriptions/reference/cass5_fixed.yaml",
+        "--runtime-path",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("--out"), "{}", text(&out.stderr));
+    assert!(!dir.exists());
+}
+
+/// Slow (two offline cargo builds, about 20 s): the standalone crate builds in both
+/// forms against this workspace's runtime: by path, and by version as a firmware
+/// project outside the repository gets it, the registry's crate replaced by the
+/// workspace's through `[patch.crates-io]` (so no network is needed).
+#[test]
+fn slow_standalone_crate_builds_by_version_and_by_path() {
+    let root = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .canonicalize()
+        .unwrap();
+    let runtime = root.join("runtime");
+    let target = Path::new(env!("CARGO_TARGET_TMPDIR")).join("standalone-build");
+    let by_version = scratch("standalone_by_version");
+    let by_path = scratch("standalone_by_path");
+    for (dir, extra) in [
+        (&by_version, None),
+        (&by_path, Some(runtime.to_str().unwrap())),
+    ] {
+        let mut args = vec![
+            "generate",
+            "descriptions/reference/cass5_fixed.yaml",
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        args.extend(
+            extra
+                .map(|path| ["--runtime-path", path])
+                .into_iter()
+                .flatten(),
+        );
+        let out = exodyn(&args);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+    }
+    let patch = format!(
+        "patch.crates-io.exodyn-runtime.path={}",
+        toml_string(runtime.to_str().unwrap())
+    );
+    for (dir, config) in [(&by_version, Some(patch.as_str())), (&by_path, None)] {
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let mut c = Command::new(cargo);
+        c.args(["build", "--offline", "--quiet", "--manifest-path"])
+            .arg(dir.join("Cargo.toml"))
+            .arg("--target-dir")
+            .arg(&target)
+            .args(config.map(|c| ["--config", c]).into_iter().flatten())
+            .env_remove("RUSTFLAGS")
+            .env_remove("CARGO_TARGET_DIR")
+            .env_remove("CARGO_BUILD_TARGET")
+            .current_dir(dir);
+        let out = c.output().expect("cargo runs");
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            dir.display(),
+            text(&out.stderr)
+        );
+    }
+}
+
+/// A TOML basic string of `s` (the test's paths hold no control characters).
+fn toml_string(s: &str) -> String {
+    format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
 }
 
 #[test]

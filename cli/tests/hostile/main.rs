@@ -661,7 +661,19 @@ fn toml_basic_string(s: &str) -> Option<(String, &str)> {
 
 /// Contract 4 for a generated `Cargo.toml`: only the lines exodyn writes, every value a
 /// well-formed TOML string; returns the runtime path it names.
-fn check_manifest(text: &str, package: &str) -> String {
+/// How a generated crate depends on the runtime.
+#[derive(Debug, PartialEq, Eq)]
+enum Runtime {
+    /// By version: this one's.
+    Version,
+    /// By path (`--runtime-path`), with the path as the manifest holds it.
+    Path(String),
+}
+
+/// The runtime version a generated crate asks for: the workspace's.
+const RUNTIME_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+fn check_manifest(text: &str, package: &str) -> Runtime {
     no_raw_unsafe("Cargo.toml", text, false);
     let mut tables = Vec::new();
     let mut runtime = None;
@@ -688,12 +700,29 @@ fn check_manifest(text: &str, package: &str) -> String {
             }
             "publish" => assert_eq!(value, "false"),
             "exodyn-runtime" => {
-                let inner = value
-                    .strip_prefix("{ path = ")
-                    .unwrap_or_else(|| panic!("{line:?}"));
-                let (v, rest) = toml_basic_string(inner).expect("a TOML string");
-                assert_eq!(rest, " }", "Cargo.toml: text after the path: {line:?}");
-                runtime = Some(v);
+                // `"<version>"` (the default) or `{ path = "<path>", version = "<version>" }`.
+                let dependency = match value.strip_prefix("{ path = ") {
+                    Some(inner) => {
+                        let (path, rest) = toml_basic_string(inner).expect("a TOML string");
+                        let rest = rest
+                            .strip_prefix(", version = ")
+                            .unwrap_or_else(|| panic!("Cargo.toml: no version: {line:?}"));
+                        let (version, rest) = toml_basic_string(rest).expect("a TOML string");
+                        assert_eq!(rest, " }", "Cargo.toml: text after the path: {line:?}");
+                        assert_eq!(version, RUNTIME_VERSION, "{line:?}");
+                        Runtime::Path(path)
+                    }
+                    None => {
+                        let (version, rest) = toml_basic_string(value).expect("a TOML string");
+                        assert!(
+                            rest.is_empty(),
+                            "Cargo.toml: text after the version: {line:?}"
+                        );
+                        assert_eq!(version, RUNTIME_VERSION, "{line:?}");
+                        Runtime::Version
+                    }
+                };
+                runtime = Some(dependency);
             }
             _ => panic!("Cargo.toml: unexpected key in {line:?}\n{text}"),
         }
@@ -729,7 +758,7 @@ fn check_rust(name: &str, text: &str) {
 }
 
 /// Contract 4 for the crate at `dir`: its three files, checked.
-fn check_crate(dir: &Path, model: &str) -> String {
+fn check_crate(dir: &Path, model: &str) -> Runtime {
     let manifest = std::fs::read_to_string(dir.join("Cargo.toml")).expect("Cargo.toml");
     let runtime = check_manifest(&manifest, &model.replace('_', "-"));
     let lib = std::fs::read_to_string(dir.join("src/lib.rs")).expect("src/lib.rs");

@@ -275,25 +275,28 @@ fn patient_path_with_everything_in_the_crate_and_errors() {
     no_raw_unsafe("standard error", &b.err(), false);
 }
 
-/// `--runtime` values that try to break out of the TOML string: the manifest must hold
-/// exactly the value given.
+/// `--runtime-path` values that try to break out of the TOML string: the manifest must
+/// hold exactly the value given (also through the option's old name, `--runtime`).
 pub(crate) fn hostile_runtime(case: &str, value: &str) {
-    let dir = scratch(case);
-    let out = dir.join("crate");
-    let r = ex(&[
-        "generate",
-        PENDULUM,
-        "--out",
-        out.to_str().unwrap(),
-        "--runtime",
-        value,
-    ]);
-    succeeds(&r);
-    let runtime = check_crate(&out, "two_link_pendulum");
-    assert_eq!(
-        runtime, value,
-        "the manifest names another runtime path than the one given"
-    );
+    for option in ["--runtime-path", "--runtime"] {
+        let dir = scratch(&format!("{case}{option}"));
+        let out = dir.join("crate");
+        let r = ex(&[
+            "generate",
+            PENDULUM,
+            "--out",
+            out.to_str().unwrap(),
+            option,
+            value,
+        ]);
+        succeeds(&r);
+        let runtime = check_crate(&out, "two_link_pendulum");
+        assert_eq!(
+            runtime,
+            Runtime::Path(value.to_string()),
+            "the manifest names another runtime path than the one given"
+        );
+    }
 }
 
 macro_rules! runtimes {
@@ -338,11 +341,14 @@ fn slow_crate_from_hostile_paths_builds() {
         model.as_os_str(),
         OsStr::new("--out"),
         out.as_os_str(),
-        OsStr::new("--runtime"),
+        OsStr::new("--runtime-path"),
         link.as_os_str(),
     ]);
     succeeds(&g);
-    assert_eq!(check_crate(&out, "hostile"), link.to_string_lossy());
+    assert_eq!(
+        check_crate(&out, "hostile"),
+        Runtime::Path(link.to_string_lossy().into_owned())
+    );
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut c = Command::new(cargo);
     c.args(["build", "--offline", "--quiet", "--manifest-path"])

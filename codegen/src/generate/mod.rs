@@ -19,7 +19,7 @@ use std::path::PathBuf;
 pub use crate::text::RESERVED_MODEL_NAMES;
 pub use builder::Builder;
 pub use files::{write_files, write_if_changed};
-pub use standalone::{write_crate, CrateOptions};
+pub use standalone::{write_crate, CrateOptions, RuntimeDependency, RUNTIME_VERSION};
 pub use system::{generate_system, GeneratedSystem};
 
 use crate::description::{self, Model};
