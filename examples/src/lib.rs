@@ -232,7 +232,7 @@ pub fn pdrama_filter<T: exodyn_runtime::linalg::Scalar>() -> PdramaEkf<T> {
 /// One 0.5 ms step of the PDRAMA filter (Kamnik S29–S31): predict with the measured
 /// shoulder and hip loads `u`, update with the nine measurements `z` (all present) one
 /// at a time (`R` is diagonal, so this equals the batch update in exact arithmetic, at
-/// a fifth of its cost on the Cortex-M4F: BENCHMARKS.md); returns the estimated support
+/// less than half its cost on the Cortex-M4F: BENCHMARKS.md); returns the estimated support
 /// force `(f_y, f_z)` (N), the robot's force reference.
 #[no_mangle]
 #[inline(never)]

@@ -26,6 +26,12 @@ mkdir -p "$out"
 cargo rustc --profile firmware --locked --target thumbv7em-none-eabihf -p exodyn-ffi --lib \
     --crate-type staticlib --features panic-link-check
 lib="$target_dir/thumbv7em-none-eabihf/firmware/libexodyn_ffi.a"
+# No heap in the library: no allocator symbol, defined or referenced (the C program's
+# newlib has a malloc of its own, which nothing of exodyn calls).
+if arm-none-eabi-nm "$lib" 2>/dev/null | grep -E "__rust_alloc|__rg_alloc|__rdl_alloc| U malloc$"; then
+    echo "build-arm.sh: the static library uses an allocator (above)" >&2
+    exit 1
+fi
 
 flags=(-mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
     -std=c99 -O2 -ffp-contract=off -ffunction-sections -fdata-sections

@@ -280,6 +280,15 @@ static void errors(void)
            EXODYN_NOT_FINITE);
     check("not_finite_writes_nothing", out[0] == 123.0f, EXODYN_OK);
     q[1] = 0.0f;
+    /* Finite input, non-finite result (the Coriolis terms of 1e30 rad/s overflow f32):
+       refused, nothing written. */
+    {
+        float fast[EXODYN_CASS5_DOF] = {1e30f, 1e30f, 1e30f, 1e30f, 1e30f};
+        expect("inverse_dynamics_overflow",
+               exodyn_cass5_inverse_dynamics_f32(q, 5, fast, 5, q, 5, out, 5),
+               EXODYN_NOT_FINITE);
+        check("overflow_writes_nothing", out[0] == 123.0f, EXODYN_OK);
+    }
     /* The output may alias an input: inputs are read first. */
     {
         float g[EXODYN_CASS5_DOF], alias[EXODYN_CASS5_DOF];

@@ -22,7 +22,8 @@
 //!   `EXODYN_OUT_OF_RANGE` that output is the controller's safe one (zero torques,
 //!   zero commands, the filter's last estimate), which the caller should apply.
 //! - Buffers may be at any address and may overlap one another: inputs are copied in
-//!   before anything is written. Matrices are row-major.
+//!   before anything is written. They must not overlap a controller's state. Matrices
+//!   are row-major.
 //! - No function allocates, blocks, panics or unwinds; state lives in opaque structs
 //!   (`ExodynBalance`, `ExodynAquatic`, `ExodynPdrama`) that the caller allocates
 //!   (statically, on the stack, anywhere: sizes and alignment are in the header) and

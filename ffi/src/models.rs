@@ -17,7 +17,7 @@ pub const EXODYN_CASS12_DOF: usize = 12;
 
 const _: () = assert!(EXODYN_CASS5_DOF == cass5::DOF && EXODYN_CASS12_DOF == cass12::DOF);
 
-/// `M(q)` through checked buffers.
+/// `M(q)` through checked buffers; a non-finite input or result → nothing written.
 ///
 /// # Safety
 /// The crate's contract for `q` and `m_out`.
@@ -35,13 +35,17 @@ unsafe fn mass_matrix<P: RigidBodyDynamics<N>, const N: usize>(
         if !finite(&q) {
             return Err(EXODYN_NOT_FINITE);
         }
+        let m = model.mass_matrix(&q);
+        if !m.iter().all(|row| finite(row)) {
+            return Err(EXODYN_NOT_FINITE);
+        }
         // SAFETY: checked above; the caller's contract.
-        unsafe { out.write(model.mass_matrix(&q)) };
+        unsafe { out.write(m) };
         Ok(())
     })())
 }
 
-/// `g(q)` through checked buffers.
+/// `g(q)` through checked buffers; a non-finite input or result → nothing written.
 ///
 /// # Safety
 /// The crate's contract for `q` and `g_out`.
@@ -59,8 +63,12 @@ unsafe fn gravity<P: RigidBodyDynamics<N>, const N: usize>(
         if !finite(&q) {
             return Err(EXODYN_NOT_FINITE);
         }
+        let g = model.gravity(&q);
+        if !finite(&g) {
+            return Err(EXODYN_NOT_FINITE);
+        }
         // SAFETY: checked above; the caller's contract.
-        unsafe { out.write(model.gravity(&q)) };
+        unsafe { out.write(g) };
         Ok(())
     })())
 }
@@ -78,7 +86,8 @@ unsafe fn three<T: exodyn_runtime::Real, const N: usize>(
     Ok(values)
 }
 
-/// `tau(q, qd, qdd)` through checked buffers.
+/// `tau(q, qd, qdd)` through checked buffers; a non-finite input or result → nothing
+/// written.
 ///
 /// # Safety
 /// The crate's contract for each input and `tau_out`.
@@ -95,8 +104,12 @@ unsafe fn inverse_dynamics<P: RigidBodyDynamics<N>, const N: usize>(
         if !(finite(&q) && finite(&qd) && finite(&qdd)) {
             return Err(EXODYN_NOT_FINITE);
         }
+        let tau = model.inverse_dynamics(&q, &qd, &qdd);
+        if !finite(&tau) {
+            return Err(EXODYN_NOT_FINITE);
+        }
         // SAFETY: checked above; the caller's contract.
-        unsafe { out.write(model.inverse_dynamics(&q, &qd, &qdd)) };
+        unsafe { out.write(tau) };
         Ok(())
     })())
 }

@@ -183,13 +183,14 @@ impl<T: Scalar> Loop<T, 14, 6> for AquaticLoop<T> {
             left: leg(0, 12),
             right: leg(6, 13),
         };
-        match self.emulator.as_mut() {
-            Some(e) => {
-                let out = e.step(&input);
+        // An emulator fault (its own sensor checks), or no emulator, reaches the
+        // supervisor as a non-finite command: `NON_FINITE_COMMAND` and the safe command.
+        match self.emulator.as_mut().map(|e| e.step(&input)) {
+            Some(out) if out.fault.is_none() => {
                 let (l, r) = (out.left.command, out.right.command);
                 [l[0], l[1], l[2], r[0], r[1], r[2]]
             }
-            None => [<T as Real>::zero(); 6],
+            _ => [T::lit(f64::NAN); 6],
         }
     }
 

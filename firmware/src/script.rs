@@ -55,8 +55,8 @@ const TWO_PI: f32 = core::f32::consts::TAU;
 const ALL_VALID: u32 = u32::MAX;
 
 /// The balance loop's sequence: 1 s of sway of every joint (a few degrees at
-/// 0.5–1.3 Hz) with a forward push between 0.3 and 0.5 s that saturates the ankle and
-/// hip, encoder and gyro noise, and three faults.
+/// 0.5–1.3 Hz) with a push between 0.3 and 0.5 s that leans both ankle joints (coronal
+/// and sagittal) and saturates the torques, encoder and gyro noise, and three faults.
 #[derive(Clone, Copy, Debug)]
 pub struct BalanceScript {
     noise: Noise,
@@ -79,7 +79,7 @@ impl Script<10> for BalanceScript {
             periods: 1,
             cause: FaultCode::NON_FINITE_SENSOR,
         },
-        // A hip rate reads 9 rad/s (its range is ±5) for five periods.
+        // The knee's rate reads 9 rad/s (its range is ±5) for five periods.
         Injection {
             at: 600,
             periods: 5,
@@ -105,7 +105,7 @@ impl Script<10> for BalanceScript {
             channels[j] = amplitude[j] * s + 1e-4 * self.noise.sample();
             channels[j + 5] = amplitude[j] * w * c + 1e-3 * self.noise.sample();
         }
-        // The push: a forward lean of the ankle and hip rising and falling over 0.2 s.
+        // The push: a lean of both ankle joints rising and falling over 0.2 s.
         if (0.3..0.5).contains(&t) {
             let (s, c) = Real::sin_cos(TWO_PI * 2.5 * (t - 0.3));
             let lean = 0.5 * (1.0 - c);

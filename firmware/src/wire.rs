@@ -8,7 +8,7 @@
 //!   (a loop's tick or a generated function) over its runs, and its stack bytes;
 //! - `calibrate <instructions> <ticks>`: a straight-line block of known length;
 //! - `mark <item>`: the profile run entering an item (see `check --trace`);
-//! - `done <periods>`: the end of the run.
+//! - `done <1|0>`: the end of the run, and whether every loop and item ran.
 
 /// One line being built; too long a line is cut (never overflows).
 pub struct Line {

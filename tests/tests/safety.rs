@@ -677,13 +677,31 @@ fn channel_code(kind: Channel, injection: Injection) -> FaultCode {
     }
 }
 
-/// The fault code of one tick's timestamp (none for the first frame).
-fn timing_code(gap: Gap, first: bool) -> FaultCode {
-    match gap {
-        _ if first => FaultCode::NONE,
-        Gap::OnTime(_) => FaultCode::NONE,
-        Gap::Repeated | Gap::Backwards(_) => FaultCode::STALE_TIMESTAMP,
-        Gap::Late(_) => FaultCode::MISSED_TICK,
+/// The fault code of a frame stamped `now` after frames stamped `previous` and, the
+/// last not stale, `reference`, with `stale_run` stale frames since (module docs,
+/// "Timestamps"); `None` before the first frame.
+fn timing_code(
+    now: u32,
+    before: Option<(u32, u32, u64)>,
+    period_us: u32,
+    deadline: u32,
+) -> FaultCode {
+    let Some((previous, reference, stale_run)) = before else {
+        return FaultCode::NONE;
+    };
+    let gap = now.wrapping_sub(previous);
+    if gap == 0 || gap >= 1 << 31 {
+        return FaultCode::STALE_TIMESTAMP;
+    }
+    if gap <= deadline {
+        return FaultCode::NONE;
+    }
+    let since = now.wrapping_sub(reference);
+    if since < 1 << 31 && u64::from(since) <= u64::from(deadline) + stale_run * u64::from(period_us)
+    {
+        FaultCode::NONE
+    } else {
+        FaultCode::MISSED_TICK
     }
 }
 
@@ -766,6 +784,8 @@ fn run_case<T: Scalar, P: Plant<T, N, S>, const N: usize, const S: usize>(
     let step = core::array::from_fn::<f64, N, _>(|i| c.rate_limit[i].to_f64() * c.period.to_f64());
     let mut previous = [T::lit(0.0); N];
     let mut now = case.start_us;
+    // The previous stamp, the last one not stale, and the stale frames since.
+    let mut clock: Option<(u32, u32, u64)> = None;
     for (k, plan) in case.ticks.iter().enumerate() {
         let at = format!("{what}, tick {k}");
         // The frame: clean values (sometimes exactly at the range's ends), then the plan.
@@ -803,7 +823,14 @@ fn run_case<T: Scalar, P: Plant<T, N, S>, const N: usize, const S: usize>(
             channels: channels.map(T::lit),
             valid,
         };
-        expected |= timing_code(plan.gap, k == 0).0;
+        let timing = timing_code(now, clock, c.period_us, c.period_us + c.tick_tolerance_us);
+        clock = Some(match clock {
+            Some((_, reference, stale_run)) if timing == FaultCode::STALE_TIMESTAMP => {
+                (now, reference, stale_run + 1)
+            }
+            _ => (now, now, 0),
+        });
+        expected |= timing.0;
         // The oracle, up to the controller.
         let input = expected;
         let before = oracle.latched & !OPP;
@@ -1035,7 +1062,7 @@ fn campaign<T: Scalar, P: Plant<T, N, S>, const N: usize, const S: usize>(
 /// `f64` (fewer: the same code, monomorphised again).
 const CASES_F32: u64 = 300;
 const CASES_F64: u64 = 100;
-/// The filter's step costs most in a debug build (a 9×9 Cholesky factorisation).
+/// The filter's step costs most in a debug build (a batch update with a 9×9 `L D Lᵀ`).
 const CASES_PDRAMA_F64: u64 = 40;
 
 #[test]

@@ -150,32 +150,52 @@ mod image {
 
     const PAINT: u32 = 0x5afe_57ac;
 
-    /// Paints the free stack below `sp` (less a margin for this frame).
-    #[inline(always)]
-    fn paint(sp: usize) {
-        // SAFETY: the words between the end of .bss and the stack pointer are free; no
-        // interrupt is enabled, so nothing else uses them.
-        unsafe {
-            let mut p = addr_of!(__ebss) as usize;
-            let end = sp.saturating_sub(64) & !3;
-            while p < end {
-                write_volatile(p as *mut u32, PAINT);
-                // `p < end ≤ usize::MAX − 3`: no wrap.
-                p = p.wrapping_add(4);
-            }
-        }
+    /// Bytes painted below the stack pointer before each measured call: several times
+    /// what the deepest item uses (the batch filter step, about 4.6 kB); `check` fails
+    /// a figure that reaches it.
+    const PROBE_BYTES: usize = 16 * 1024;
+
+    /// The stack below the caller's stack pointer, painted for one measured call.
+    #[derive(Clone, Copy)]
+    struct StackProbe {
+        sp: usize,
+        bottom: usize,
     }
 
-    /// The lowest address written since [`paint`].
-    #[inline(always)]
-    fn lowest_written(sp: usize) -> usize {
-        // SAFETY: as in `paint`; reads only.
-        unsafe {
-            let mut p = addr_of!(__ebss) as usize;
-            while p < sp && read_volatile(p as *const u32) == PAINT {
-                p = p.wrapping_add(4);
+    impl StackProbe {
+        /// Paints `PROBE_BYTES` below the stack pointer of the function this is inlined
+        /// into (its frame is fixed, so that is where the measured call starts).
+        #[inline(always)]
+        fn paint() -> Self {
+            let sp = stack_pointer() & !3;
+            let bottom = sp
+                .saturating_sub(PROBE_BYTES)
+                .max(addr_of!(__ebss) as usize);
+            // SAFETY: the words below the stack pointer and above .bss are free; no
+            // interrupt is enabled, so nothing else uses them.
+            unsafe {
+                let mut p = bottom;
+                while p < sp {
+                    write_volatile(p as *mut u32, PAINT);
+                    // `p < sp ≤ usize::MAX`, `sp` a multiple of 4: no wrap.
+                    p = p.wrapping_add(4);
+                }
             }
-            p
+            Self { sp, bottom }
+        }
+
+        /// The bytes used below the stack pointer since [`StackProbe::paint`]: up to
+        /// the lowest word no longer painted.
+        #[inline(always)]
+        fn used(&self) -> usize {
+            // SAFETY: as in `paint`; reads only.
+            unsafe {
+                let mut p = self.bottom;
+                while p < self.sp && read_volatile(p as *const u32) == PAINT {
+                    p = p.wrapping_add(4);
+                }
+                self.sp.saturating_sub(p)
+            }
         }
     }
 
@@ -222,29 +242,39 @@ mod image {
         core::sync::atomic::compiler_fence(core::sync::atomic::Ordering::SeqCst);
     }
 
-    /// The scripted board: frames from a script, commands printed; SysTick brackets
-    /// each period from the end of `read` to the start of `write`.
+    /// The scripted board: frames from a script, commands printed. SysTick brackets
+    /// each tick from the end of `read` to the start of `write`, and the stack below
+    /// the loop's frame is painted in `read` and measured in `write` (both inlined into
+    /// the loop, so the script and the printing count in neither).
     struct Scripted<Sc> {
         name: &'static str,
         script: Sc,
         period: u32,
         periods: u32,
         started: u32,
+        probe: Option<StackProbe>,
+        stack: usize,
         stats: Stats,
     }
 
     impl<Sc: Script<S>, const S: usize, const N: usize> Board<f32, S, N> for Scripted<Sc> {
+        #[inline(always)]
         fn read(&mut self) -> Option<Frame<f32, S>> {
             if self.period >= self.periods {
                 return None;
             }
             let frame = self.script.frame(self.period);
+            self.probe = Some(StackProbe::paint());
             self.started = now();
             Some(frame)
         }
 
+        #[inline(always)]
         fn write(&mut self, command: &[f32; N], fault: FaultCode) {
             let ticks = elapsed(self.started, now());
+            if let Some(probe) = self.probe.take() {
+                self.stack = self.stack.max(probe.used());
+            }
             self.stats.add(ticks);
             let mut l = Line::new();
             l.word("out").word(self.name).dec(u64::from(self.period));
@@ -272,13 +302,12 @@ mod image {
             period: 0,
             periods: Sc::PERIODS,
             started: 0,
+            probe: None,
+            stack: 0,
             stats: Stats::new(),
         };
-        let sp = stack_pointer();
-        paint(sp);
         run_periods(&mut board, &mut controller, &mut supervisor);
-        let stack = sp.saturating_sub(lowest_written(sp));
-        board.stats.report(L::NAME, stack);
+        board.stats.report(L::NAME, board.stack);
         true
     }
 
@@ -304,19 +333,19 @@ mod image {
         mut f: impl FnMut(&I) -> R,
     ) {
         let mut stats = Stats::new();
-        let sp = stack_pointer();
-        paint(sp);
+        let mut stack = 0;
         // The profile run is for the trace alone: one run, no counts.
         let runs = if profile { 0 } else { runs };
         for k in 0..runs {
             let x = black_box(input(k));
+            let probe = StackProbe::paint();
             let t0 = now();
             let r = f(&x);
             let t1 = now();
+            stack = stack.max(probe.used());
             black_box(r);
             stats.add(elapsed(t0, t1));
         }
-        let stack = sp.saturating_sub(lowest_written(sp));
         if !profile {
             stats.report(item, stack);
         } else {

@@ -3,9 +3,11 @@
 //! - runs the same loops on the same scripted frames on the host, in `f32` (which must
 //!   give the image's commands bit for bit) and in `f64` (the reference): prints the
 //!   worst absolute and relative `f32` error per output and fails when one exceeds its
-//!   bound (`BOUNDS`); checks that the fault codes agree and name every injected fault;
+//!   bound (`BOUNDS`); checks that the fault codes agree, name every injected fault in
+//!   its first period, and latch nothing no injection explains;
 //! - converts the image's SysTick counts to instructions (the `calibrate` lines) and
-//!   prints the cost table;
+//!   prints the cost table; fails a tick above its budget (`BUDGETS_US`, with the
+//!   trace) or a stack figure that reached the image's painted probe;
 //! - with `--trace` (QEMU's `-singlestep -d exec,nochain` log of the `profile` run) and
 //!   `--disasm` (`arm-none-eabi-objdump -d` of the image), counts each item's executed
 //!   instructions exactly, estimates its cycles with the Cortex-M4F model of
@@ -37,14 +39,24 @@ mod host {
     use exodyn_runtime::linalg::Scalar;
     use exodyn_runtime::safety::Frame;
 
-    /// The largest `f32` error allowed per loop, absolute (the command's units) and
-    /// relative to the output's largest `f64` magnitude over the sequence. Measured
-    /// worst errors are in BENCHMARKS.md; the bounds leave a factor of about ten.
+    /// The largest `f32` error allowed per loop and output, absolute (the command's
+    /// units) and relative (the absolute error over the output's largest `f64`
+    /// magnitude in the sequence); both must hold. About ten times the worst errors
+    /// measured (BENCHMARKS.md), so a change that loses a digit fails.
     pub const BOUNDS: &[(&str, f64, f64)] = &[
-        ("balance", 1e-3, 1e-4),
-        ("aquatic", 1e-2, 1e-4),
-        ("pdrama", 5.0, 1e-2),
+        ("balance", 1e-4, 5e-6),
+        ("aquatic", 3e-4, 1.5e-5),
+        ("pdrama", 5e-2, 5e-4),
     ];
+
+    /// The most a loop's tick may cost in modelled µs: 10 % of its period (the target)
+    /// for the balance and aquatic ticks; for the PDRAMA tick, which misses the target
+    /// (BENCHMARKS.md), a regression guard at 25 % of its 500 µs.
+    pub const BUDGETS_US: &[(&str, f64)] =
+        &[("balance", 100.0), ("aquatic", 100.0), ("pdrama", 125.0)];
+
+    /// `check` fails a stack figure that reaches the image's painted probe (`board.rs`).
+    const PROBE_BYTES: u64 = 16 * 1024;
 
     /// Clock of the modelled STM32F405 (Hz).
     const CLOCK_HZ: f64 = 168e6;
@@ -154,6 +166,7 @@ mod host {
             println!("FAIL {name}: the image printed no commands");
             return false;
         };
+        let l32_recovery = l32.safety().recovery_ticks;
         let host32 = host_run::<f32, Sc, L32, S, N>(l32, |x| x);
         let host64 = host_run::<f64, Sc, L64, S, N>(l64, f64::from);
         let mut ok = true;
@@ -218,6 +231,25 @@ mod host {
         if faults_differ != 0 {
             println!("FAIL {name}: f32 and f64 runs took different fault decisions");
             ok = false;
+        }
+        // Every latched cause must be one injected: from its first period until it may
+        // still be latched (its last period, then `recovery_ticks` clean ticks and the
+        // one that clears it).
+        let recovery = l32_recovery;
+        for (period, fault, _) in target {
+            for bit in (0..32).map(|b| 1u32 << b).filter(|b| fault & b != 0) {
+                let explained = Sc::INJECTIONS.iter().any(|inj| {
+                    inj.cause.bits() & bit != 0
+                        && *period >= inj.at
+                        && *period < inj.at + inj.periods + recovery + 1
+                });
+                if !explained {
+                    println!(
+                        "FAIL {name}: period {period} latches fault bit {bit:#x}, which no injection explains"
+                    );
+                    ok = false;
+                }
+            }
         }
         for inj in Sc::INJECTIONS {
             let named = target
@@ -562,6 +594,7 @@ mod host {
         let mut table = String::from(
             "| item | runs | instructions (max; mean) | traced instructions (FPU) | cycles: core + flash stalls | µs at 168 MHz | share of 1 kHz / 2 kHz | flash bytes | stack bytes |\n|---|---|---|---|---|---|---|---|---|\n",
         );
+        let mut budget_failures = Vec::new();
         for c in &printed.costs {
             let (max, mean) = (instructions(c.max), instructions(c.mean));
             let mut row = format!("| {} | {} | {:.0}; {:.0} |", c.item, c.runs, max, mean);
@@ -577,6 +610,14 @@ mod host {
                         .map(|f| f.2 - f.1)
                         .sum();
                     let us = cyc / CLOCK_HZ * 1e6;
+                    if let Some((_, budget)) = BUDGETS_US.iter().find(|b| b.0 == c.item) {
+                        if us > *budget {
+                            budget_failures.push(format!(
+                                "FAIL {}: {us:.1} µs modelled, above its budget of {budget} µs",
+                                c.item
+                            ));
+                        }
+                    }
                     let _ = write!(
                         row,
                         " {} ({}) | {:.0} + {:.0} | {:.1} | {:.2} % / {:.2} % | {} |",
@@ -596,10 +637,20 @@ mod host {
                 row.push_str(" – | – | – | – | – |");
             }
             let _ = write!(row, " {} |", c.stack);
+            if c.stack >= PROBE_BYTES {
+                budget_failures.push(format!(
+                    "FAIL {}: the stack reached the painted probe ({PROBE_BYTES} bytes)",
+                    c.item
+                ));
+            }
             table.push_str(&row);
             table.push('\n');
         }
         println!("Cost on the emulated Cortex-M4F:\n\n{table}");
+        for f in &budget_failures {
+            println!("{f}");
+        }
+        ok &= budget_failures.is_empty();
         if let Some((items, _)) = &traced {
             for (name, t) in items {
                 if !printed.costs.iter().any(|c| &c.item == name) {

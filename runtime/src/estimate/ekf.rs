@@ -16,10 +16,11 @@
 //!   (s/2) k` (`O(N²)`; algebraically the Joseph form for any `k`, so an error in `k`
 //!   still changes `P` only to second order);
 //! - if `P` is no longer positive definite (a failed `L D Lᵀ` factorisation, a
-//!   non-finite entry) it is reset to the initial covariance and the event counted: at
-//!   the end of every measurement update, whatever it did, and at the start of a time
-//!   update that follows another without an update between (one factorisation per
-//!   cycle); a non-finite prediction leaves state and covariance as they were.
+//!   non-finite entry) it is reset to the initial covariance and the event counted. A
+//!   predicted `P` is checked before its first use (by the update's gain, or by the next
+//!   prediction): one factorisation per cycle; an updated `P`, the Joseph form of a
+//!   checked one, is checked for finiteness. A non-finite prediction leaves state and
+//!   covariance as they were.
 //!
 //! `N` states, `M` measurements, `U` inputs.
 
@@ -72,7 +73,8 @@ pub struct UpdateReport<T, const M: usize> {
     /// The normalised innovation squared: per measurement in a sequential update, of the
     /// whole set (in element 0) in a batch update.
     pub nis: [T; M],
-    /// Whether the covariance had to be reset.
+    /// Whether the covariance had to be reset: the prediction this update started from
+    /// was not positive definite, or the update's result not finite.
     pub recovered: bool,
 }
 
@@ -158,7 +160,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     }
 
     /// The error covariance (after [`predict`](Self::predict), not yet checked for
-    /// positive definiteness: the next update checks it).
+    /// positive definiteness: it is before its first use).
     pub fn covariance(&self) -> &Matrix<T, N, N> {
         &self.p
     }
@@ -191,6 +193,17 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         }
     }
 
+    /// Checks a predicted covariance before its first use (see [`Ekf::predict`]).
+    fn check_predicted(&mut self) -> bool {
+        self.unchecked && self.recover()
+    }
+
+    /// After an update (the Joseph form of a checked covariance): resets a covariance
+    /// that overflowed.
+    fn reset_if_not_finite(&mut self) -> bool {
+        !all_finite(&self.p) && self.recover()
+    }
+
     /// Resets the covariance to its initial value if it is not positive definite.
     fn recover(&mut self) -> bool {
         self.unchecked = false;
@@ -205,16 +218,15 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     /// The time update with input `u`. Returns `false` (and changes nothing) when `f`,
     /// `F` or the predicted covariance is not finite.
     ///
-    /// The predicted covariance is checked for positive definiteness by the next
-    /// measurement update, or, if another prediction comes first, by that prediction
-    /// before it propagates it: one factorisation per filter cycle.
+    /// The predicted covariance is checked for positive definiteness (and reset if it
+    /// is not) before its first use: by the next measurement update before it computes
+    /// a gain, or by the next prediction before it propagates it. One factorisation
+    /// per filter cycle.
     pub fn predict<S, const U: usize>(&mut self, model: &S, u: &[T; U]) -> bool
     where
         S: EkfModel<N, M, U, Real = T>,
     {
-        if self.unchecked {
-            self.recover();
-        }
+        self.check_predicted();
         let x: [T; N] = self.x.into();
         let fx = Vector::from(model.f(&x, u));
         let f = from_rows(&model.f_jacobian(&x, u));
@@ -285,8 +297,8 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     {
         let zero = <T as Real>::zero();
         let mut report = UpdateReport::nothing();
+        report.recovered = self.check_predicted();
         let Some((ok, hx, h)) = self.linearise(model, z, u, mask) else {
-            report.recovered = self.recover();
             return report;
         };
         // Linearised about the prediction: the innovation of measurement j after the
@@ -296,9 +308,10 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
             if !ok[j] {
                 continue;
             }
-            // Written with nalgebra's products: hand-written loops skipping h's zeros
-            // were miscompiled by rustc 1.95 for x86-64 at opt-level 3 (the firmware
-            // check's bit-for-bit comparison with the Cortex-M4F caught it; BENCHMARKS.md).
+            // Element access goes through nalgebra's column operations (`axpy`, `dot`,
+            // `syger`): hand-written element loops of these steps gave different bits on
+            // x86-64 at opt-level 3 with rustc 1.95 than at lower levels and on the
+            // Cortex-M4F (found by the firmware check; BENCHMARKS.md).
             let hj = h.row(j).transpose();
             // P h over h's non-zero entries (generated Jacobian rows are sparse).
             let mut ph = Vector::<T, N>::zeros();
@@ -342,7 +355,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
             self.p.fill_upper_triangle_with_lower_triangle();
             self.x += k * nu;
         }
-        report.recovered = self.recover();
+        report.recovered |= self.reset_if_not_finite();
         report
     }
 
@@ -360,12 +373,11 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     {
         let zero = <T as Real>::zero();
         let mut report = UpdateReport::nothing();
+        report.recovered = self.check_predicted();
         let Some((ok, hx, mut h)) = self.linearise(model, z, u, mask) else {
-            report.recovered = self.recover();
             return report;
         };
         if !ok.iter().any(|&b| b) {
-            report.recovered = self.recover();
             return report;
         }
         // Measurements not used: a zero row of H, a zero innovation and an uncorrelated
@@ -386,7 +398,6 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         let s = hp * h.transpose() + r;
         let Some(chol) = Ldlt::new(&s) else {
             Self::count(&mut self.stats.non_finite, &ok);
-            report.recovered = self.recover();
             return report;
         };
         let s_inv_nu = chol.solve_vector(&nu);
@@ -394,7 +405,6 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         report.nis[0] = nis;
         if self.refuses(nis) {
             Self::count(&mut self.stats.gated, &ok);
-            report.recovered = self.recover();
             return report;
         }
         // K = P Hᵀ S⁻¹, from S Kᵀ = H P.
@@ -415,7 +425,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
                 self.stats.used[j] = self.stats.used[j].saturating_add(1);
             }
         }
-        report.recovered = self.recover();
+        report.recovered |= self.reset_if_not_finite();
         report
     }
 }

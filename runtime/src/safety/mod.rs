@@ -34,8 +34,12 @@
 //!   is [`FaultCode::MISSED_TICK`]; anything from 1 µs to `period_us +
 //!   tick_tolerance_us` is on time (early frames are not a fault). So the wrap from
 //!   `u32::MAX` to `0` is an ordinary gap, and `period_us + tick_tolerance_us` must be
-//!   below `2^31`. Every frame, faulty or not, becomes the reference of the next, so a
-//!   sensor clock that restarts costs one stale tick, not a fault until it catches up.
+//!   below `2^31`. A frame is on time if its gap to the previous frame, faulty or
+//!   not, is on time — so a sensor clock that restarts costs one stale tick, not a
+//!   fault until it catches up — or if its gap to the last frame that was not stale is
+//!   at most `(k + 1) · period_us + tick_tolerance_us` after `k` stale frames, each of
+//!   which still stood for a period that passed — so a repeated stamp, or one glitch
+//!   backwards, is not followed by a false missed tick.
 //! - **The watchdog.** A gap longer than the deadline is found when the late frame
 //!   arrives; a firmware timer that fires with no frame at all calls
 //!   [`Supervisor::step_without_frame`], which flags [`FaultCode::MISSED_TICK`] at

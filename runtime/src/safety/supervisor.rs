@@ -47,6 +47,10 @@ pub struct Supervisor<T, const N: usize, const S: usize> {
     last_valid: Option<[T; S]>,
     /// The previous frame's timestamp.
     previous_us: Option<u32>,
+    /// The timestamp of the last frame that was not stale.
+    reference_us: Option<u32>,
+    /// Consecutive stale frames since then: each stood for a period that passed.
+    stale_run: u32,
     latched: FaultCode,
     /// Per cause (in [`CAUSES`] order), consecutive ticks it was checked and absent.
     clean: [u32; 8],
@@ -118,6 +122,8 @@ impl<T: Real, const N: usize, const S: usize> Supervisor<T, N, S> {
             hold: [zero; N],
             last_valid: None,
             previous_us: None,
+            reference_us: None,
+            stale_run: 0,
             latched: FaultCode::NONE,
             clean: [0; 8],
             opposing: 0,
@@ -225,21 +231,37 @@ impl<T: Real, const N: usize, const S: usize> Supervisor<T, N, S> {
         }
     }
 
-    /// The timing fault of a frame stamped `now`; `now` becomes the reference.
+    /// The timing fault of a frame stamped `now` (module docs, "Timestamps").
     fn check_timestamp(&mut self, now: u32) -> FaultCode {
-        let code = match self.previous_us {
-            None => FaultCode::NONE,
-            Some(previous) => {
+        let code = match (self.previous_us, self.reference_us) {
+            (Some(previous), Some(reference)) => {
                 let gap = now.wrapping_sub(previous);
                 if gap == 0 || gap >= 1 << 31 {
                     FaultCode::STALE_TIMESTAMP
-                } else if gap > self.deadline_us {
-                    FaultCode::MISSED_TICK
-                } else {
+                } else if gap <= self.deadline_us {
                     FaultCode::NONE
+                } else {
+                    // Late after the previous frame, but maybe on time after the last
+                    // good one, a period later for each stale frame since.
+                    let since = now.wrapping_sub(reference);
+                    let deadline = self
+                        .deadline_us
+                        .saturating_add(self.stale_run.saturating_mul(self.config.period_us));
+                    if since < 1 << 31 && since <= deadline {
+                        FaultCode::NONE
+                    } else {
+                        FaultCode::MISSED_TICK
+                    }
                 }
             }
+            _ => FaultCode::NONE,
         };
+        if code == FaultCode::STALE_TIMESTAMP {
+            self.stale_run = self.stale_run.saturating_add(1);
+        } else {
+            self.stale_run = 0;
+            self.reference_us = Some(now);
+        }
         self.previous_us = Some(now);
         code
     }

@@ -227,11 +227,35 @@ fn timestamps_repeated_backwards_or_late_are_faults_and_the_wrap_is_not() {
     // Across u32::MAX: the wrap is an ordinary gap, in both directions of the check.
     check(u32::MAX - 1500, &[1000, 1000, 1000, 900], &[none; 4]);
     check(u32::MAX, &[1, 1000], &[none, none]);
-    check(u32::MAX - 10, &[back(5), 2000], &[stale, missed]);
+    // (2106 µs after the stale frame: 2101 after the last good one.)
+    check(u32::MAX - 10, &[back(5), 2106], &[stale, missed]);
+    // A stale frame still stood for a period: after k of them the deadline is k
+    // periods later (a repeated stamp is not followed by a false missed tick).
+    check(0, &[1000, 0, 2000, 1000], &[none, stale, none, none]);
+    check(
+        0,
+        &[1000, 0, 0, 3100, 1101],
+        &[none, stale, stale, none, missed],
+    );
+    check(0, &[0, 2101], &[stale, missed]);
+    // One stamp glitching 1 ms backwards, then the clock as before: on time against
+    // the last good frame; a restart (the clock going on from the new value) too.
+    check(
+        0,
+        &[1000, back(1000), 2000, 1000],
+        &[none, stale, none, none],
+    );
+    check(
+        0,
+        &[1000, back(1000), 1000, 1000],
+        &[none, stale, none, none],
+    );
     // A sensor clock that restarts costs one stale tick; a single glitch backwards is
-    // stale, and the jump forward after it a missed tick.
+    // stale, and the jump forward after it on time if it is on time after the last
+    // good frame (1000 µs here), late if not (3200 µs).
     check(1 << 20, &[back(1 << 19), 1000, 1000], &[stale, none, none]);
-    check(1 << 20, &[back(3000), 4000, 1000], &[stale, missed, none]);
+    check(1 << 20, &[back(3000), 4000, 1000], &[stale, none, none]);
+    check(1 << 20, &[back(3000), 6200, 1000], &[stale, missed, none]);
 }
 
 #[test]
