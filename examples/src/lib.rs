@@ -6,12 +6,16 @@
 //! emulator for both legs on the generated sub-models of `kong7`
 //! ([`exodyn_aquatic_tick_f32`], one call per 1 ms tick); and Kamnik's PDRAMA extended
 //! Kalman filter on the generated `pdrama` system ([`exodyn_pdrama_step_f32`], one call
-//! per 0.5 ms). CI builds this crate for
+//! per 0.5 ms); and the three as firmware loops behind the runtime's safety supervisor
+//! ([`loops`]: the `Board` hardware-abstraction trait, one `tick` per period), which the
+//! firmware image and the C ABI run. CI builds this crate for
 //! `thumbv7em-none-eabihf`, which proves the generated code and the controller compile,
 //! monomorphised, without `std` and without a heap; `firmware/` links them into an image
 //! with no reachable panic.
 #![no_std]
 #![deny(missing_docs)]
+
+pub mod loops;
 
 use exodyn_generated::{cass5, cass5_fixed, kong7, pdrama};
 use exodyn_runtime::aquatic::{

@@ -6,6 +6,8 @@
  * Output, one record per line, for ffi/tests/c_example.rs to replay in Rust:
  *   version <string>
  *   call <name> <status> in <n> <values...> out <m> <values...>
+ *   loop <name> <status> <timestamp> <valid bits> <fault bits> in <n> <channels...>
+ *        out <m> <commands...>          (one line: a supervised loop's period)
  *   check <label> ok|FAIL <status name>
  *   done <checks> checks, <failures> failures
  * Floats are printed with 9 significant digits and doubles with 17, which read back
@@ -14,6 +16,7 @@
  * Builds as C99 for the host (cc) and for the Cortex-M4F (arm-none-eabi-gcc, newlib,
  * semihosting: ffi/c/build-arm.sh). No heap use of its own, states in static storage. */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -223,6 +226,106 @@ static void run_pdrama(void)
     call_f("pdrama_state", st, in, 0, x, LEN(x));
 }
 
+/* ------------------------------------------------------------- supervised loops */
+
+static ExodynBalanceLoop balance_loop;
+static ExodynAquaticLoop aquatic_loop;
+static ExodynPdramaLoop pdrama_loop;
+
+static void call_loop(const char *name, ExodynStatus st, uint32_t ts, uint32_t valid,
+                      const float *in, size_t n_in, const float *out, size_t n_out,
+                      uint32_t fault)
+{
+    printf("loop %s %d %lu %lu %lu", name, (int)st, (unsigned long)ts, (unsigned long)valid,
+           (unsigned long)fault);
+    values_f("in", in, n_in);
+    values_f("out", out, n_out);
+    printf("\n");
+}
+
+/* Each loop for 30 periods with faults injected: a NaN or infinite channel, a cleared
+   valid bit, a repeated or backwards timestamp, a missed period (the watchdog). */
+static void run_loops(void)
+{
+    float ch[EXODYN_PDRAMA_LOOP_CHANNELS] = {0}, cmd[EXODYN_AQUATIC_COMMANDS] = {0};
+    uint32_t fault = 0, ts = 0, valid;
+    unsigned k, i;
+    ExodynStatus st = exodyn_balance_loop_init(&balance_loop);
+    call_loop("balance_loop_init", st, 0, 0, ch, 0, cmd, 0, 0);
+    for (k = 0; k < 30; k++) {
+        valid = EXODYN_ALL_CHANNELS_VALID;
+        ts = k == 18 ? ts : 12345u + 1000u * k;
+        for (i = 0; i < 5; i++) {
+            ch[i] = 0.003f * (float)((int)(k % 7) - 3) * (float)(i + 1);
+            ch[5 + i] = 0.05f * (float)((int)(k % 5) - 2) * (float)(i + 1);
+        }
+        if (k == 10) {
+            ch[2] = NAN;
+        }
+        if (k == 27) {
+            valid &= ~(1u << 7);
+        }
+        if (k == 24) {
+            st = exodyn_balance_loop_missed(&balance_loop, cmd, 5, &fault);
+            call_loop("balance_loop_missed", st, 0, 0, ch, 0, cmd, 5, fault);
+        } else {
+            st = exodyn_balance_loop_tick(&balance_loop, ts, ch, EXODYN_BALANCE_LOOP_CHANNELS,
+                                          valid, cmd, 5, &fault);
+            call_loop("balance_loop_tick", st, ts, valid, ch, EXODYN_BALANCE_LOOP_CHANNELS,
+                      cmd, 5, fault);
+        }
+    }
+    st = exodyn_aquatic_loop_init(&aquatic_loop);
+    call_loop("aquatic_loop_init", st, 0, 0, ch, 0, cmd, 0, 0);
+    for (k = 0; k < 30; k++) {
+        float t = (float)k * 0.03f;
+        valid = EXODYN_ALL_CHANNELS_VALID;
+        ts = 4000000000u + 1000u * k; /* the clock wraps at k = 295 */
+        for (i = 0; i < 3; i++) {
+            float flexion = (i == 2 ? 0.2f : 1.2f) * (1.0f - t);
+            ch[i] = flexion;
+            ch[6 + i] = 0.9f * flexion;
+            ch[3 + i] = -(i == 2 ? 0.2f : 1.2f);
+            ch[9 + i] = -(i == 2 ? 0.18f : 1.08f);
+        }
+        ch[12] = 100.0f + 200.0f * t;
+        ch[13] = 120.0f + 180.0f * t;
+        if (k == 12) {
+            valid &= ~(1u << 12); /* the left contact sensor drops out */
+        }
+        if (k == 20) {
+            st = exodyn_aquatic_loop_missed(&aquatic_loop, cmd, 6, &fault);
+            call_loop("aquatic_loop_missed", st, 0, 0, ch, 0, cmd, 6, fault);
+        } else {
+            st = exodyn_aquatic_loop_tick(&aquatic_loop, ts, ch, EXODYN_AQUATIC_LOOP_CHANNELS,
+                                          valid, cmd, 6, &fault);
+            call_loop("aquatic_loop_tick", st, ts, valid, ch, EXODYN_AQUATIC_LOOP_CHANNELS, cmd,
+                      6, fault);
+        }
+    }
+    st = exodyn_pdrama_loop_init(&pdrama_loop);
+    call_loop("pdrama_loop_init", st, 0, 0, ch, 0, cmd, 0, 0);
+    for (k = 0; k < 30; k++) {
+        float t = (float)k * 0.0005f;
+        valid = EXODYN_ALL_CHANNELS_VALID;
+        ts = k == 22 ? ts - 700u : 500u * k;
+        for (i = 0; i < 9; i++) {
+            ch[i] = 0.01f * (float)((int)i - 4) + t;
+        }
+        ch[4] = 9.81f;
+        for (i = 0; i < 6; i++) {
+            ch[9 + i] = (i % 3 == 1 ? -300.0f : 5.0f) + 100.0f * t * (float)i;
+        }
+        if (k == 15) {
+            ch[10] = INFINITY;
+        }
+        st = exodyn_pdrama_loop_tick(&pdrama_loop, ts, ch, EXODYN_PDRAMA_LOOP_CHANNELS, valid,
+                                     cmd, 2, &fault);
+        call_loop("pdrama_loop_tick", st, ts, valid, ch, EXODYN_PDRAMA_LOOP_CHANNELS, cmd, 2,
+                  fault);
+    }
+}
+
 /* ------------------------------------------------------------------ error paths */
 
 /* Controllers of their own, so that the sequences above are untouched. */
@@ -231,6 +334,8 @@ static ExodynBalance never_initialised;
 static ExodynPdrama never_initialised_pdrama;
 static ExodynAquatic scratch_aquatic;
 static ExodynPdrama scratch_pdrama;
+static ExodynBalanceLoop scratch_balance_loop;
+static ExodynAquaticLoop never_initialised_loop;
 static union {
     ExodynBalance state;
     unsigned char bytes[sizeof(ExodynBalance) + 8];
@@ -374,6 +479,33 @@ static void errors(void)
            EXODYN_BAD_LENGTH);
     expect("pdrama_state_short", exodyn_pdrama_state(&scratch_pdrama, support, 2),
            EXODYN_BAD_LENGTH);
+    /* Supervised loops: the same checks, in parameter order; nothing written. */
+    {
+        float ch[EXODYN_BALANCE_LOOP_CHANNELS] = {0}, cmd[6] = {123.0f};
+        uint32_t fault = 77;
+        expect("balance_loop_init", exodyn_balance_loop_init(&scratch_balance_loop),
+               EXODYN_OK);
+        expect("balance_loop_null_state",
+               exodyn_balance_loop_tick(NULL, 0, ch, 10, ~0u, cmd, 5, &fault),
+               EXODYN_NULL_POINTER);
+        expect("aquatic_loop_not_initialised",
+               exodyn_aquatic_loop_tick(&never_initialised_loop, 0, ch, 14, ~0u, cmd, 6,
+                                        &fault),
+               EXODYN_NOT_INITIALISED);
+        expect("balance_loop_short_channels",
+               exodyn_balance_loop_tick(&scratch_balance_loop, 0, ch, 9, ~0u, cmd, 5, &fault),
+               EXODYN_BAD_LENGTH);
+        expect("balance_loop_long_commands",
+               exodyn_balance_loop_tick(&scratch_balance_loop, 0, ch, 10, ~0u, cmd, 6, &fault),
+               EXODYN_BAD_LENGTH);
+        expect("balance_loop_null_fault",
+               exodyn_balance_loop_tick(&scratch_balance_loop, 0, ch, 10, ~0u, cmd, 5, NULL),
+               EXODYN_NULL_POINTER);
+        expect("balance_loop_missed_null_fault",
+               exodyn_balance_loop_missed(&scratch_balance_loop, cmd, 5, NULL),
+               EXODYN_NULL_POINTER);
+        check("loop_errors_write_nothing", cmd[0] == 123.0f && fault == 77, EXODYN_OK);
+    }
 }
 
 int main(void)
@@ -386,6 +518,7 @@ int main(void)
     run_balance();
     run_aquatic();
     run_pdrama();
+    run_loops();
     errors();
     printf("done %u checks, %u failures\n", checks, failures);
     return failures == 0 ? 0 : 1;

@@ -89,6 +89,84 @@
 #define EXODYN_CASS12_DOF 12
 
 /**
+ * A channel read NaN or infinite.
+ */
+#define EXODYN_FAULT_NON_FINITE_SENSOR (1 << 0)
+
+/**
+ * An encoder, rate or load channel outside its plausible range.
+ */
+#define EXODYN_FAULT_OUT_OF_RANGE (1 << 1)
+
+/**
+ * A contact-force channel flagged invalid, non-finite or out of range.
+ */
+#define EXODYN_FAULT_CONTACT_DROPOUT (1 << 2)
+
+/**
+ * A timestamp repeated or behind the previous one.
+ */
+#define EXODYN_FAULT_STALE_TIMESTAMP (1 << 3)
+
+/**
+ * A frame late beyond the period and its tolerance, or no frame (`_missed`).
+ */
+#define EXODYN_FAULT_MISSED_TICK (1 << 4)
+
+/**
+ * The patient opposed the exoskeleton beyond the threshold (authority cut off).
+ */
+#define EXODYN_FAULT_OPPOSITION (1 << 5)
+
+/**
+ * The controller returned a non-finite command (or reported a fault of its own).
+ */
+#define EXODYN_FAULT_NON_FINITE_COMMAND (1 << 6)
+
+/**
+ * A channel other than a contact force flagged invalid by the caller.
+ */
+#define EXODYN_FAULT_SENSOR_INVALID (1 << 7)
+
+/**
+ * Channels of the balance loop: the 5 joint angles (rad, ±0.6), then their rates
+ * (rad/s, ±5), in the order of `EXODYN_BALANCE_JOINTS`.
+ */
+#define EXODYN_BALANCE_LOOP_CHANNELS 10
+
+/**
+ * Channels of the aquatic loop: the left leg's hip, knee, ankle angles (rad) and their
+ * rates (rad/s), the same for the right leg, then the left and the right contact
+ * forces (N).
+ */
+#define EXODYN_AQUATIC_LOOP_CHANNELS 14
+
+/**
+ * Channels of the PDRAMA loop: the filter's 9 measurements, then its 6 inputs.
+ */
+#define EXODYN_PDRAMA_LOOP_CHANNELS 15
+
+/**
+ * The valid bits of a frame with every channel valid (bit `i` for channel `i`).
+ */
+#define EXODYN_ALL_CHANNELS_VALID UINT32_MAX
+
+/**
+ * Size of `ExodynBalanceLoop` in 64-bit words.
+ */
+#define EXODYN_BALANCE_LOOP_WORDS 128
+
+/**
+ * Size of `ExodynAquaticLoop` in 64-bit words.
+ */
+#define EXODYN_AQUATIC_LOOP_WORDS 256
+
+/**
+ * Size of `ExodynPdramaLoop` in 64-bit words.
+ */
+#define EXODYN_PDRAMA_LOOP_WORDS 320
+
+/**
  * A function's result: `EXODYN_OK` (zero) or a negative code (an `int32_t` in C).
  */
 enum ExodynStatus
@@ -169,6 +247,30 @@ typedef struct ExodynAquatic {
 typedef struct ExodynPdrama {
     uint64_t _opaque[EXODYN_PDRAMA_WORDS];
 } ExodynPdrama;
+
+/**
+ * Opaque state of the supervised balance loop (1 kHz): `exodyn_balance_loop_init`,
+ * then `exodyn_balance_loop_tick` every period.
+ */
+typedef struct ExodynBalanceLoop {
+    uint64_t _opaque[EXODYN_BALANCE_LOOP_WORDS];
+} ExodynBalanceLoop;
+
+/**
+ * Opaque state of the supervised aquatic loop (1 kHz): `exodyn_aquatic_loop_init`,
+ * then `exodyn_aquatic_loop_tick` every period.
+ */
+typedef struct ExodynAquaticLoop {
+    uint64_t _opaque[EXODYN_AQUATIC_LOOP_WORDS];
+} ExodynAquaticLoop;
+
+/**
+ * Opaque state of the supervised PDRAMA loop (2 kHz): `exodyn_pdrama_loop_init`, then
+ * `exodyn_pdrama_loop_tick` every period.
+ */
+typedef struct ExodynPdramaLoop {
+    uint64_t _opaque[EXODYN_PDRAMA_LOOP_WORDS];
+} ExodynPdramaLoop;
 
 #ifdef __cplusplus
 extern "C" {
@@ -536,6 +638,129 @@ ExodynStatus exodyn_cass12_forward_dynamics_f64(const double *q,
                                                 size_t tau_len,
                                                 double *qdd_out,
                                                 size_t qdd_out_len);
+
+/**
+ * Initialises the supervised balance loop: the balance controller of
+ * `exodyn_balance_init` with 13 N·m per actuator, behind the supervisor with the
+ * firmware image's settings (26 N·m and 5 000 N·m/s per joint, gravity-only safe
+ * command, 1 ms ± 0.2 ms, recovery after 50 clean ticks). May be called again to
+ * reset it.
+ *
+ * # Safety
+ * A non-null `state` points to a writable `ExodynBalanceLoop`.
+ */
+ExodynStatus exodyn_balance_loop_init(struct ExodynBalanceLoop *state);
+
+/**
+ * One 1 ms period of the supervised balance loop: the frame (`timestamp_us`, µs, may
+ * wrap; `EXODYN_BALANCE_LOOP_CHANNELS` channels; `valid`, bit `i` set when channel `i`
+ * is valid) in; the 5 torques to apply (N·m) into `commands_out` and the latched
+ * fault code into `fault_out`. `EXODYN_OK` whenever the arguments are usable: a
+ * sensor or timing fault is the fault code's, and the torques are then the safe ones.
+ *
+ * # Safety
+ * See the crate's contract; `fault_out` points to one writable `uint32_t`; `state` is
+ * not used concurrently.
+ */
+ExodynStatus exodyn_balance_loop_tick(struct ExodynBalanceLoop *state,
+                                      uint32_t timestamp_us,
+                                      const float *channels,
+                                      size_t channels_len,
+                                      uint32_t valid,
+                                      float *commands_out,
+                                      size_t commands_out_len,
+                                      uint32_t *fault_out);
+
+/**
+ * A period of the supervised balance loop without a frame (the watchdog fired):
+ * `EXODYN_FAULT_MISSED_TICK` is latched and the safe torques written.
+ *
+ * # Safety
+ * As `exodyn_balance_loop_tick`.
+ */
+ExodynStatus exodyn_balance_loop_missed(struct ExodynBalanceLoop *state,
+                                        float *commands_out,
+                                        size_t commands_out_len,
+                                        uint32_t *fault_out);
+
+/**
+ * Initialises the supervised aquatic loop: the emulator of `exodyn_aquatic_init`
+ * behind the supervisor with the firmware image's settings (150 N·m and 20 000 N·m/s
+ * per motor, zero-torque safe command, the emulator's own sensor ranges, contact
+ * forces from −10 % to 300 % of the body weight, 1 ms ± 0.2 ms, recovery after 100
+ * clean ticks). May be called again to reset it.
+ *
+ * # Safety
+ * A non-null `state` points to a writable `ExodynAquaticLoop`.
+ */
+ExodynStatus exodyn_aquatic_loop_init(struct ExodynAquaticLoop *state);
+
+/**
+ * One 1 ms period of the supervised aquatic loop: the frame
+ * (`EXODYN_AQUATIC_LOOP_CHANNELS` channels) in; the 6 motor commands (left hip, knee,
+ * ankle, then right) into `commands_out`, the latched fault code into `fault_out`.
+ *
+ * # Safety
+ * As `exodyn_balance_loop_tick`.
+ */
+ExodynStatus exodyn_aquatic_loop_tick(struct ExodynAquaticLoop *state,
+                                      uint32_t timestamp_us,
+                                      const float *channels,
+                                      size_t channels_len,
+                                      uint32_t valid,
+                                      float *commands_out,
+                                      size_t commands_out_len,
+                                      uint32_t *fault_out);
+
+/**
+ * A period of the supervised aquatic loop without a frame (the watchdog fired).
+ *
+ * # Safety
+ * As `exodyn_balance_loop_tick`.
+ */
+ExodynStatus exodyn_aquatic_loop_missed(struct ExodynAquaticLoop *state,
+                                        float *commands_out,
+                                        size_t commands_out_len,
+                                        uint32_t *fault_out);
+
+/**
+ * Initialises the supervised PDRAMA loop: the filter of `exodyn_pdrama_init` (its
+ * sequential update) behind the supervisor with the firmware image's settings (the
+ * support force limited to 1 500 N and 200 000 N/s, hold as the safe command,
+ * 0.5 ms ± 0.1 ms, recovery after 200 clean ticks). May be called again to reset it.
+ *
+ * # Safety
+ * A non-null `state` points to a writable `ExodynPdramaLoop`.
+ */
+ExodynStatus exodyn_pdrama_loop_init(struct ExodynPdramaLoop *state);
+
+/**
+ * One 0.5 ms period of the supervised PDRAMA loop: the frame
+ * (`EXODYN_PDRAMA_LOOP_CHANNELS` channels) in; the support force to command
+ * `(f_y, f_z)` (N) into `commands_out`, the latched fault code into `fault_out`.
+ *
+ * # Safety
+ * As `exodyn_balance_loop_tick`.
+ */
+ExodynStatus exodyn_pdrama_loop_tick(struct ExodynPdramaLoop *state,
+                                     uint32_t timestamp_us,
+                                     const float *channels,
+                                     size_t channels_len,
+                                     uint32_t valid,
+                                     float *commands_out,
+                                     size_t commands_out_len,
+                                     uint32_t *fault_out);
+
+/**
+ * A period of the supervised PDRAMA loop without a frame (the watchdog fired).
+ *
+ * # Safety
+ * As `exodyn_balance_loop_tick`.
+ */
+ExodynStatus exodyn_pdrama_loop_missed(struct ExodynPdramaLoop *state,
+                                       float *commands_out,
+                                       size_t commands_out_len,
+                                       uint32_t *fault_out);
 
 #ifdef __cplusplus
 }  // extern "C"

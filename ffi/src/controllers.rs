@@ -22,7 +22,8 @@ use crate::ExodynStatus::{
 
 // The states' sizes are the same on every target (the header has one value), with room
 // for the controllers to grow: a state too small for its controller fails the build.
-// Measured (x86_64 and thumbv7em): 288, 600 and 1120 bytes with the marker.
+// Measured (x86_64 and thumbv7em): 288, 600 and 1120 bytes with the marker; the
+// supervised loops' (`supervised.rs`) 632, 1024 and 1464.
 
 /// Size of `ExodynBalance` in 64-bit words.
 pub const EXODYN_BALANCE_WORDS: usize = 64;
@@ -77,13 +78,13 @@ pub struct ExodynPdrama {
 
 /// What an opaque state holds: its marker word, then the Rust value.
 #[repr(C)]
-struct Slot<T> {
+pub(crate) struct Slot<T> {
     marker: u64,
     value: MaybeUninit<T>,
 }
 
 /// An opaque state and the Rust value inside it.
-trait Opaque: Sized {
+pub(crate) trait Opaque: Sized {
     /// The controller.
     type Inner;
     /// The marker `_init` writes last; one per type, so that one controller's state is
@@ -135,7 +136,7 @@ fn slot_ptr<S: Opaque>(state: *mut S) -> Result<*mut Slot<S::Inner>, ExodynStatu
 ///
 /// # Safety
 /// A non-null `state` points to a writable `S`.
-unsafe fn init<S: Opaque>(
+pub(crate) unsafe fn init<S: Opaque>(
     state: *mut S,
     make: impl FnOnce() -> Result<S::Inner, ExodynStatus>,
 ) -> Result<(), ExodynStatus> {
@@ -155,7 +156,7 @@ unsafe fn init<S: Opaque>(
 /// # Safety
 /// A non-null `state` points to a readable and writable `S` that no other reference
 /// reaches during the returned borrow.
-unsafe fn get<'a, S: Opaque>(state: *mut S) -> Result<&'a mut S::Inner, ExodynStatus> {
+pub(crate) unsafe fn get<'a, S: Opaque>(state: *mut S) -> Result<&'a mut S::Inner, ExodynStatus> {
     let slot = slot_ptr(state)?;
     // SAFETY: non-null, aligned, `size_of::<S>()` bytes (the caller's contract).
     let marker = unsafe { core::ptr::addr_of!((*slot).marker).read() };
@@ -457,6 +458,21 @@ mod tests {
                 "pdrama",
                 size_of::<Slot<PdramaEkf<f32>>>(),
                 size_of::<ExodynPdrama>(),
+            ),
+            (
+                "balance loop",
+                size_of::<Slot<<crate::ExodynBalanceLoop as Opaque>::Inner>>(),
+                size_of::<crate::ExodynBalanceLoop>(),
+            ),
+            (
+                "aquatic loop",
+                size_of::<Slot<<crate::ExodynAquaticLoop as Opaque>::Inner>>(),
+                size_of::<crate::ExodynAquaticLoop>(),
+            ),
+            (
+                "pdrama loop",
+                size_of::<Slot<<crate::ExodynPdramaLoop as Opaque>::Inner>>(),
+                size_of::<crate::ExodynPdramaLoop>(),
             ),
         ] {
             std::println!("{name}: {inner} of {outer} bytes");

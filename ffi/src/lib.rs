@@ -1,6 +1,8 @@
 //! The C ABI of exodyn: the generated models' dynamics and the three controllers the
 //! firmware runs, callable from C, in `f32` (the Cortex-M4F's scalar; the models also in
-//! `f64`).
+//! `f64`): each controller alone, and each as the firmware image's loop behind the
+//! runtime's safety supervisor (`exodyn_*_loop_*`: a timestamped frame of channels in,
+//! commands and a fault code out).
 //!
 //! Built as a static library (`libexodyn_ffi.a`) with the header `include/exodyn.h`,
 //! which `cbindgen` writes from this crate's sources (`tests/header.rs` fails when the
@@ -65,9 +67,11 @@ extern crate std;
 mod buffer;
 mod controllers;
 mod models;
+mod supervised;
 
 pub use controllers::*;
 pub use models::*;
+pub use supervised::*;
 
 /// A function's result: `EXODYN_OK` (zero) or a negative code (an `int32_t` in C).
 #[repr(i32)]

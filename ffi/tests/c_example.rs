@@ -12,6 +12,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use exodyn_examples::loops::{self, AquaticLoop, BalanceLoop, Loop, PdramaLoop};
 use exodyn_examples::{
     aquatic_emulator, balance_controller_f32, exodyn_aquatic_tick_f32, exodyn_balance_step_f32,
     exodyn_pdrama_step_f32, pdrama_filter, AquaticF32, BalanceF32, PdramaEkf,
@@ -21,6 +22,7 @@ use exodyn_ffi::ExodynStatus::{
 };
 use exodyn_generated::{cass12, cass5};
 use exodyn_runtime::aquatic::{AquaticFault, AquaticInput, LegSensors};
+use exodyn_runtime::safety::{Frame, Supervisor};
 use exodyn_runtime::{DragMode, RigidBodyDynamics};
 
 /// The newest `libexodyn_ffi*.a` beside this test's executable (cargo builds the
@@ -180,12 +182,68 @@ fn array<T: Bits, const N: usize>(v: &[T]) -> [T; N] {
         .unwrap_or_else(|_| panic!("{} values, not {N}", v.len()))
 }
 
+/// One `loop` record: a supervised loop's period.
+struct LoopRecord<'a> {
+    call: Call<'a>,
+    timestamp_us: u32,
+    valid: u32,
+    fault: u32,
+}
+
+fn parse_loop(line: &str) -> LoopRecord<'_> {
+    // `loop <name> <status> <timestamp> <valid> <fault> in … out …`: the `call` format
+    // with three more numbers.
+    let mut words: Vec<&str> = line.split(' ').collect();
+    assert!(words.len() > 6 && words[0] == "loop", "{line}");
+    let num = |w: &str| -> u32 { w.parse().unwrap_or_else(|_| panic!("not a u32: {w}")) };
+    let (timestamp_us, valid, fault) = (num(words[3]), num(words[4]), num(words[5]));
+    words.drain(3..6);
+    words[0] = "call";
+    let call_line: &'static str = Box::leak(words.join(" ").into_boxed_str());
+    LoopRecord {
+        call: parse_call(call_line),
+        timestamp_us,
+        valid,
+        fault,
+    }
+}
+
+/// A loop and its supervisor, as the C ABI's state holds them.
+struct Supervised<L, const S: usize, const N: usize> {
+    controller: L,
+    supervisor: Supervisor<f32, N, S>,
+}
+
+impl<L: Loop<f32, S, N> + Default, const S: usize, const N: usize> Supervised<L, S, N> {
+    fn new() -> Self {
+        let controller = L::default();
+        let supervisor = controller.supervisor().expect("the shipped settings");
+        Self {
+            controller,
+            supervisor,
+        }
+    }
+
+    /// The commands and the latched fault bits of one period (`None`: no frame).
+    fn period(&mut self, frame: Option<Frame<f32, S>>) -> ([f32; N], u32) {
+        let out = match frame {
+            Some(frame) => loops::tick(&mut self.controller, &mut self.supervisor, &frame),
+            None => self.supervisor.step_without_frame(L::gravity),
+        };
+        (out.command, out.latched.bits())
+    }
+}
+
 /// The comparison of everything the C program printed with the Rust calls.
 #[derive(Default)]
 struct Replay {
     balance: Option<BalanceF32>,
     aquatic: Option<AquaticF32>,
     pdrama: Option<PdramaEkf<f32>>,
+    balance_loop: Option<Supervised<BalanceLoop<f32>, 10, 5>>,
+    aquatic_loop: Option<Supervised<AquaticLoop<f32>, 14, 6>>,
+    pdrama_loop: Option<Supervised<PdramaLoop<f32>, 15, 2>>,
+    loops: usize,
     calls: usize,
     values: usize,
     mismatches: Vec<String>,
@@ -216,6 +274,48 @@ impl Replay {
                 ));
             }
         }
+    }
+
+    /// A supervised loop's record: its commands and fault bits against Rust's.
+    fn supervised_loop(&mut self, r: &LoopRecord) {
+        fn period<L: Loop<f32, S, N> + Default, const S: usize, const N: usize>(
+            state: &mut Option<Supervised<L, S, N>>,
+            r: &LoopRecord,
+            what: &str,
+        ) -> Option<([f32; N], u32)> {
+            match what {
+                "init" => {
+                    *state = Some(Supervised::new());
+                    None
+                }
+                "tick" => {
+                    let frame = Frame {
+                        timestamp_us: r.timestamp_us,
+                        channels: array(&values::<f32>(&r.call.inputs)),
+                        valid: r.valid,
+                    };
+                    Some(state.as_mut().expect("initialised").period(Some(frame)))
+                }
+                "missed" => Some(state.as_mut().expect("initialised").period(None)),
+                _ => panic!("unknown loop call {}", r.call.name),
+            }
+        }
+        self.loops += 1;
+        let (name, what) = r.call.name.rsplit_once('_').expect("a loop call");
+        let result: Option<(Vec<f32>, u32)> = match name {
+            "balance_loop" => period(&mut self.balance_loop, r, what).map(|(c, f)| (c.to_vec(), f)),
+            "aquatic_loop" => period(&mut self.aquatic_loop, r, what).map(|(c, f)| (c.to_vec(), f)),
+            "pdrama_loop" => period(&mut self.pdrama_loop, r, what).map(|(c, f)| (c.to_vec(), f)),
+            _ => panic!("unknown loop {}", r.call.name),
+        };
+        let (commands, fault) = result.unwrap_or_default();
+        if fault != r.fault {
+            self.mismatches.push(format!(
+                "{} at {} µs: C fault {:#x}, Rust {fault:#x}",
+                r.call.name, r.timestamp_us, r.fault
+            ));
+        }
+        self.compare(&r.call, EXODYN_OK, &commands);
     }
 
     fn model<P: RigidBodyDynamics<N>, const N: usize>(&mut self, call: &Call, model: &P, what: &str)
@@ -340,8 +440,8 @@ impl Replay {
     }
 }
 
-/// Replays a C example's output in Rust; returns (calls, values, checks).
-fn replay(output: &str) -> (usize, usize, usize) {
+/// Replays a C example's output in Rust; returns (calls, loop records, values, checks).
+fn replay(output: &str) -> (usize, usize, usize, usize) {
     let mut r = Replay::default();
     let mut checks = 0;
     let mut done = false;
@@ -353,6 +453,7 @@ fn replay(output: &str) -> (usize, usize, usize) {
                 "the C program's library is another version"
             ),
             Some("call") => r.call(&parse_call(line)),
+            Some("loop") => r.supervised_loop(&parse_loop(line)),
             Some("check") => {
                 checks += 1;
                 assert!(line.split(' ').nth(2) == Some("ok"), "{line}");
@@ -372,7 +473,7 @@ fn replay(output: &str) -> (usize, usize, usize) {
         r.values,
         r.mismatches.join("\n")
     );
-    (r.calls, r.values, checks)
+    (r.calls - r.loops, r.loops, r.values, checks)
 }
 
 #[test]
@@ -380,9 +481,11 @@ fn c_example_matches_rust() {
     let Some(output) = run_c_example() else {
         return;
     };
-    let (calls, values, checks) = replay(&output);
-    // 16 model calls, 21 balance, 27 aquatic and 22 PDRAMA records; the error paths.
+    let (calls, loops, values, checks) = replay(&output);
+    // 16 model calls, 21 balance, 27 aquatic and 22 PDRAMA records; 31 records of each
+    // supervised loop; the error paths.
     assert_eq!(calls, 16 + 21 + 27 + 22, "calls replayed");
-    assert!(values >= 731, "{values} values compared");
-    assert!(checks >= 40, "{checks} error-path checks");
+    assert_eq!(loops, 3 * 31, "supervised loop records replayed");
+    assert!(values >= 731 + 30 * (5 + 6 + 2), "{values} values compared");
+    assert!(checks >= 50, "{checks} error-path checks");
 }

@@ -1,6 +1,8 @@
-//! The firmware example's board-independent half, `no_std`: the three control loops the
-//! project has, written once against a small hardware-abstraction trait ([`Board`]:
-//! a sensor frame in, a command out), and the scripted sensor sequences they run on.
+//! The firmware example's board-independent half, `no_std`: the scripted sensor
+//! sequences the project's three control loops run on, and the output format. The
+//! loops themselves, written once against a small hardware-abstraction trait
+//! ([`Board`]: a sensor frame in, a command out), are `exodyn_examples::loops`,
+//! re-exported here as [`loops`] (the C ABI runs them too).
 //!
 //! The image (`src/bin/board.rs`) runs them in `f32` on an emulated Cortex-M4F and
 //! prints every command over semihosting; the host checker (`src/bin/check.rs`) runs
@@ -18,8 +20,9 @@
 #![no_std]
 #![deny(missing_docs)]
 
-pub mod loops;
 pub mod script;
 pub mod wire;
 
+/// The loops, which live in `exodyn-examples` (the C ABI runs them too).
+pub use exodyn_examples::loops;
 pub use loops::{Board, Loop};

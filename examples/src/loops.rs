@@ -1,8 +1,8 @@
 //! The control loops, each a controller behind the safety supervisor, run on any
 //! [`Board`].
 
-use exodyn_examples::{aquatic_emulator, balance_controller, pdrama_filter, PdramaEkf};
-use exodyn_examples::{KongLeftLeg, KongRightLeg};
+use crate::{aquatic_emulator, balance_controller, pdrama_filter, PdramaEkf};
+use crate::{KongLeftLeg, KongRightLeg};
 use exodyn_generated::{cass5, pdrama};
 use exodyn_runtime::aquatic::{AquaticEmulator, AquaticInput, LegSensors};
 use exodyn_runtime::control::{BalanceController, BalanceInput};
