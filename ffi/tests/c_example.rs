@@ -124,13 +124,19 @@ struct Call<'a> {
 }
 
 fn parse_call(line: &str) -> Call<'_> {
-    let mut words = line.split(' ');
+    let words: Vec<&str> = line.split(' ').collect();
+    assert_eq!(words.first(), Some(&"call"), "{line}");
+    call_from_words(&words[1..], line)
+}
+
+/// `<name> <status> in <n> <values...> out <m> <values...>`.
+fn call_from_words<'a>(words: &[&'a str], line: &str) -> Call<'a> {
+    let mut words = words.iter().copied();
     let mut next = || {
         words
             .next()
             .unwrap_or_else(|| panic!("short record: {line}"))
     };
-    assert_eq!(next(), "call");
     let name = next();
     let status = next().parse().expect("a status");
     let mut list = |tag: &str| {
@@ -198,10 +204,8 @@ fn parse_loop(line: &str) -> LoopRecord<'_> {
     let num = |w: &str| -> u32 { w.parse().unwrap_or_else(|_| panic!("not a u32: {w}")) };
     let (timestamp_us, valid, fault) = (num(words[3]), num(words[4]), num(words[5]));
     words.drain(3..6);
-    words[0] = "call";
-    let call_line: &'static str = Box::leak(words.join(" ").into_boxed_str());
     LoopRecord {
-        call: parse_call(call_line),
+        call: call_from_words(&words[1..], line),
         timestamp_us,
         valid,
         fault,
