@@ -1,10 +1,10 @@
 //! Generated code in f32 (the Cortex-M4F's FPU) against the same code in f64.
 //!
-//! `M`, `g`, inverse dynamics and the hydrodynamic terms keep f32 rounding (a few ulps times the size of the
-//! terms). Forward dynamics solves with `M`, so its forward error is f32 rounding times
-//! the condition number of `M`: small for `cass5_fixed`, but `cass12_fixed` reaches
-//! κ(M) ≈ 1e6 (a 0.87 kg foot beside a 40 kg trunk) and then loses every digit of the
-//! light links' accelerations. What f32 keeps there is a small backward error: the f32
+//! `M`, `g`, inverse dynamics and the hydrodynamic terms keep f32 rounding (a few ulps
+//! times the size of the terms). Forward dynamics solves with `M`, so its forward error
+//! is f32 rounding times the condition number of `M`: small for `cass5_fixed`, but
+//! `cass12_fixed` reaches κ(M) ≈ 1e6 (a 0.87 kg foot beside a 40 kg trunk) and then
+//! loses every digit of the light links' accelerations. What f32 keeps there is a small backward error: the f32
 //! accelerations satisfy the equation of motion to f32 rounding. The articulated-body
 //! algorithm (`forward_dynamics_aba`), which never forms `M`, does no better: the loss
 //! is the conditioning of the problem near singular poses, not of the algorithm.
