@@ -481,7 +481,7 @@ static void errors(void)
            EXODYN_BAD_LENGTH);
     /* Supervised loops: the same checks, in parameter order; nothing written. */
     {
-        float ch[EXODYN_BALANCE_LOOP_CHANNELS] = {0}, cmd[6] = {123.0f};
+        float ch[EXODYN_PDRAMA_LOOP_CHANNELS] = {0}, cmd[6] = {123.0f};
         uint32_t fault = 77;
         expect("balance_loop_init", exodyn_balance_loop_init(&scratch_balance_loop),
                EXODYN_OK);

@@ -143,14 +143,18 @@ where
     L: Loop<f32, S, N>,
 {
     status((|| {
+        // The state is checked first (the contract's order), but borrowed only after
+        // the channels are copied in.
         // SAFETY: the caller's contract.
-        let inner = unsafe { get(state) }?;
+        unsafe { get(state) }?;
         // SAFETY: the caller's contract.
         let channels = unsafe { input::<_, S>(channels, channels_len) }?;
         let out = output::<_, N>(commands_out, commands_out_len)?;
         if fault_out.is_null() {
             return Err(EXODYN_NULL_POINTER);
         }
+        // SAFETY: checked above; no other reference to the state is live.
+        let inner = unsafe { get(state) }?;
         let frame = Frame {
             timestamp_us,
             channels,

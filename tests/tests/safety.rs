@@ -690,7 +690,7 @@ fn timing_code(
         return FaultCode::NONE;
     };
     let gap = now.wrapping_sub(previous);
-    if gap == 0 || gap >= 1 << 31 {
+    if gap == 0 || gap >= 1 << 31 || now == reference {
         return FaultCode::STALE_TIMESTAMP;
     }
     if gap <= deadline {

@@ -8,7 +8,8 @@
 //! - converts the image's SysTick counts to instructions (the `calibrate` lines) and
 //!   prints the cost table; fails a tick above its budget (`BUDGETS_US`, with the
 //!   trace) or a stack figure that reached the image's painted probe;
-//! - with `--trace` (QEMU's `-singlestep -d exec,nochain` log of the `profile` run) and
+//! - with `--trace` (QEMU's `-d exec,nochain` log of the `profile` run, one
+//!   instruction per translation block) and
 //!   `--disasm` (`arm-none-eabi-objdump -d` of the image), counts each item's executed
 //!   instructions exactly, estimates its cycles with the Cortex-M4F model of
 //!   `cycles`, and sums the bytes of the functions it executes.
@@ -51,11 +52,14 @@ mod host {
 
     /// The most a loop's tick may cost in modelled µs: 10 % of its period (the target)
     /// for the balance and aquatic ticks; for the PDRAMA tick, which misses the target
-    /// (BENCHMARKS.md), a regression guard at 25 % of its 500 µs.
+    /// (BENCHMARKS.md), a regression guard at 27 % of its 500 µs (15 % above today's,
+    /// room for the few per cent code placement moves it). With a trace, a budgeted
+    /// item missing from it fails too.
     pub const BUDGETS_US: &[(&str, f64)] =
-        &[("balance", 100.0), ("aquatic", 100.0), ("pdrama", 125.0)];
+        &[("balance", 100.0), ("aquatic", 100.0), ("pdrama", 135.0)];
 
-    /// `check` fails a stack figure that reaches the image's painted probe (`board.rs`).
+    /// `check` fails a stack figure that reaches the image's painted probe (the same
+    /// constant in `board.rs`).
     const PROBE_BYTES: u64 = 16 * 1024;
 
     /// Clock of the modelled STM32F405 (Hz).
@@ -232,16 +236,16 @@ mod host {
             println!("FAIL {name}: f32 and f64 runs took different fault decisions");
             ok = false;
         }
-        // Every latched cause must be one injected: from its first period until it may
-        // still be latched (its last period, then `recovery_ticks` clean ticks and the
-        // one that clears it).
+        // Every latched cause must be one injected, from its first period until it may
+        // still be latched (its last period, then `recovery_ticks` clean ticks).
         let recovery = l32_recovery;
         for (period, fault, _) in target {
             for bit in (0..32).map(|b| 1u32 << b).filter(|b| fault & b != 0) {
                 let explained = Sc::INJECTIONS.iter().any(|inj| {
-                    inj.cause.bits() & bit != 0
-                        && *period >= inj.at
-                        && *period < inj.at + inj.periods + recovery + 1
+                    // Latched through its last period and `recovery` clean ticks; the
+                    // tick after those clears it.
+                    let end = u64::from(inj.at) + u64::from(inj.periods) + u64::from(recovery);
+                    inj.cause.bits() & bit != 0 && *period >= inj.at && u64::from(*period) < end
                 });
                 if !explained {
                     println!(
@@ -631,6 +635,10 @@ mod host {
                         flash
                     );
                 } else {
+                    if BUDGETS_US.iter().any(|b| b.0 == c.item) {
+                        budget_failures
+                            .push(format!("FAIL {}: budgeted, but not in the trace", c.item));
+                    }
                     row.push_str(" – | – | – | – | – |");
                 }
             } else {

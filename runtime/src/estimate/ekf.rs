@@ -15,12 +15,12 @@
 //!   Joseph form of a scalar update is evaluated as `P − (k wᵀ + w kᵀ)`, `w = P h −
 //!   (s/2) k` (`O(N²)`; algebraically the Joseph form for any `k`, so an error in `k`
 //!   still changes `P` only to second order);
-//! - if `P` is no longer positive definite (a failed `L D Lᵀ` factorisation, a
-//!   non-finite entry) it is reset to the initial covariance and the event counted. A
-//!   predicted `P` is checked before its first use (by the update's gain, or by the next
-//!   prediction): one factorisation per cycle; an updated `P`, the Joseph form of a
-//!   checked one, is checked for finiteness. A non-finite prediction leaves state and
-//!   covariance as they were.
+//! - before a measurement update computes a gain, `P` is checked for positive
+//!   definiteness (an `L D Lᵀ` factorisation) if it changed since the last check, and
+//!   reset to the initial covariance if it is not (the event counted): one
+//!   factorisation per cycle. A time update only propagates `P` (finite, checked); an
+//!   updated `P` that is not finite is reset at once. A non-finite prediction leaves
+//!   state and covariance as they were.
 //!
 //! `N` states, `M` measurements, `U` inputs.
 
@@ -73,8 +73,8 @@ pub struct UpdateReport<T, const M: usize> {
     /// The normalised innovation squared: per measurement in a sequential update, of the
     /// whole set (in element 0) in a batch update.
     pub nis: [T; M],
-    /// Whether the covariance had to be reset: the prediction this update started from
-    /// was not positive definite, or the update's result not finite.
+    /// Whether the covariance had to be reset: the one this update started from was not
+    /// positive definite, or the update's result not finite.
     pub recovered: bool,
 }
 
@@ -103,7 +103,7 @@ pub struct Ekf<T: Scalar, const N: usize, const M: usize> {
     r_diagonal: bool,
     gate: Option<T>,
     stats: EkfStats<M>,
-    /// Whether `p` was predicted and not yet checked for positive definiteness.
+    /// Whether `p` changed since it was last checked for positive definiteness.
     unchecked: bool,
 }
 
@@ -159,8 +159,8 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         self.x.into()
     }
 
-    /// The error covariance (after [`predict`](Self::predict), not yet checked for
-    /// positive definiteness: it is before its first use).
+    /// The error covariance. Checked for positive definiteness before every update uses
+    /// it, so after a [`predict`](Self::predict) or an update it may not be yet.
     pub fn covariance(&self) -> &Matrix<T, N, N> {
         &self.p
     }
@@ -193,14 +193,16 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         }
     }
 
-    /// Checks a predicted covariance before its first use (see [`Ekf::predict`]).
-    fn check_predicted(&mut self) -> bool {
+    /// Checks the covariance before an update uses it, if it changed since the last
+    /// check.
+    fn check_before_update(&mut self) -> bool {
         self.unchecked && self.recover()
     }
 
-    /// After an update (the Joseph form of a checked covariance): resets a covariance
-    /// that overflowed.
-    fn reset_if_not_finite(&mut self) -> bool {
+    /// After an update that changed the covariance: it is checked before the next
+    /// update, and reset at once if it overflowed.
+    fn updated(&mut self) -> bool {
+        self.unchecked = true;
         !all_finite(&self.p) && self.recover()
     }
 
@@ -219,14 +221,11 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     /// `F` or the predicted covariance is not finite.
     ///
     /// The predicted covariance is checked for positive definiteness (and reset if it
-    /// is not) before its first use: by the next measurement update before it computes
-    /// a gain, or by the next prediction before it propagates it. One factorisation
-    /// per filter cycle.
+    /// is not) by the next measurement update, before it computes a gain.
     pub fn predict<S, const U: usize>(&mut self, model: &S, u: &[T; U]) -> bool
     where
         S: EkfModel<N, M, U, Real = T>,
     {
-        self.check_predicted();
         let x: [T; N] = self.x.into();
         let fx = Vector::from(model.f(&x, u));
         let f = from_rows(&model.f_jacobian(&x, u));
@@ -297,7 +296,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     {
         let zero = <T as Real>::zero();
         let mut report = UpdateReport::nothing();
-        report.recovered = self.check_predicted();
+        report.recovered = self.check_before_update();
         let Some((ok, hx, h)) = self.linearise(model, z, u, mask) else {
             return report;
         };
@@ -355,7 +354,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
             self.p.fill_upper_triangle_with_lower_triangle();
             self.x += k * nu;
         }
-        report.recovered |= self.reset_if_not_finite();
+        report.recovered |= self.updated();
         report
     }
 
@@ -373,7 +372,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     {
         let zero = <T as Real>::zero();
         let mut report = UpdateReport::nothing();
-        report.recovered = self.check_predicted();
+        report.recovered = self.check_before_update();
         let Some((ok, hx, mut h)) = self.linearise(model, z, u, mask) else {
             return report;
         };
@@ -425,7 +424,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
                 self.stats.used[j] = self.stats.used[j].saturating_add(1);
             }
         }
-        report.recovered |= self.reset_if_not_finite();
+        report.recovered |= self.updated();
         report
     }
 }

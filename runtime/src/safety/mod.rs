@@ -39,7 +39,8 @@
 //!   fault until it catches up — or if its gap to the last frame that was not stale is
 //!   at most `(k + 1) · period_us + tick_tolerance_us` after `k` stale frames, each of
 //!   which still stood for a period that passed — so a repeated stamp, or one glitch
-//!   backwards, is not followed by a false missed tick.
+//!   backwards, is not followed by a false missed tick. A frame repeating the last good
+//!   stamp after stale frames is stale too.
 //! - **The watchdog.** A gap longer than the deadline is found when the late frame
 //!   arrives; a firmware timer that fires with no frame at all calls
 //!   [`Supervisor::step_without_frame`], which flags [`FaultCode::MISSED_TICK`] at

@@ -236,7 +236,9 @@ impl<T: Real, const N: usize, const S: usize> Supervisor<T, N, S> {
         let code = match (self.previous_us, self.reference_us) {
             (Some(previous), Some(reference)) => {
                 let gap = now.wrapping_sub(previous);
-                if gap == 0 || gap >= 1 << 31 {
+                // Repeated (the previous stamp, or the last good one after stale
+                // frames) or behind.
+                if gap == 0 || gap >= 1 << 31 || now == reference {
                     FaultCode::STALE_TIMESTAMP
                 } else if gap <= self.deadline_us {
                     FaultCode::NONE

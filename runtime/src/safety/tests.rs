@@ -247,9 +247,11 @@ fn timestamps_repeated_backwards_or_late_are_faults_and_the_wrap_is_not() {
     );
     check(
         0,
-        &[1000, back(1000), 1000, 1000],
+        &[1000, back(1000), 900, 1000],
         &[none, stale, none, none],
     );
+    // ... but a frame back at the last good stamp (5000, 3000, 5000) is stale.
+    check(5000, &[back(2000), 2000, 1000], &[stale, stale, none]);
     // A sensor clock that restarts costs one stale tick; a single glitch backwards is
     // stale, and the jump forward after it on time if it is on time after the last
     // good frame (1000 µs here), late if not (3200 µs).
