@@ -11,10 +11,10 @@
 //!   `νᵀ S⁻¹ ν` over the set in the batch update); every rejection is counted in
 //!   [`EkfStats`] and leaves the state untouched;
 //! - the sequential update is written for firmware: a measurement with `P h = 0`
-//!   carries no information and changes nothing, and the
-//!   Joseph form of a scalar update is evaluated as `P − (k wᵀ + w kᵀ)`, `w = P h −
-//!   (s/2) k` (`O(N²)`; algebraically the Joseph form for any `k`, so an error in `k`
-//!   still changes `P` only to second order);
+//!   carries no information and changes nothing, and the Joseph form of a scalar
+//!   update is evaluated as `P − (k wᵀ + w kᵀ)`, `w = P h − (s/2) k` (`O(N²)`;
+//!   algebraically the Joseph form for any `k`, so an error in `k` still changes `P`
+//!   only to second order);
 //! - before a measurement update computes a gain, `P` is checked for positive
 //!   definiteness (an `L D Lᵀ` factorisation) if it changed since the last check, and
 //!   reset to the initial covariance if it is not (the event counted): one
