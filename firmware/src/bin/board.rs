@@ -2,7 +2,8 @@
 //! Cortex-M4F), runs the three control loops on their scripted sensor sequences through
 //! the `Board` trait, prints every command over semihosting, and measures what each
 //! tick and each generated function costs: SysTick counts (under `-icount` they count
-//! instructions, see `check`), and stack bytes by painting the free stack.
+//! instructions, see `check`), and stack bytes by painting the stack below each measured
+//! call.
 //!
 //! The panic handler calls a function that does not exist: the image links only if no
 //! panic is reachable (CI also builds it with `--features reachable-panic` and expects
