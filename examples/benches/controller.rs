@@ -5,28 +5,20 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use exodyn_examples::{
-    balance_controller_f32, balance_step_arrays, exodyn_law_arrays_f32, exodyn_law_nalgebra_f32,
+    balance_controller, balance_controller_f32, balance_step_arrays, exodyn_law_arrays_f32,
+    exodyn_law_nalgebra_f32,
 };
 use exodyn_generated::cass5;
-use exodyn_runtime::control::{
-    BalanceController, BalanceGains, BalanceInput, Saturation, SaturationScope,
-};
+use exodyn_runtime::control::BalanceInput;
 use exodyn_runtime::linalg::{from_rows, Vector};
-use exodyn_runtime::{LqrDesign, RigidBodyDynamics};
+use exodyn_runtime::RigidBodyDynamics;
 use std::hint::black_box;
 
 fn controller(c: &mut Criterion) {
     let q = [0.01, 0.03, -0.02, 0.005, 0.04];
     let qd = [0.1, -0.2, 0.05, 0.0, 0.3];
     let (q32, qd32) = (q.map(|x| x as f32), qd.map(|x| x as f32));
-    let model = cass5::Model::<f64>::new();
-    let gains = BalanceGains::from_lqr(&model.lqr_split_stiffness(), &model.lqr_kd());
-    let mut c64 = BalanceController::new(model, gains);
-    c64.set_saturation(Some(Saturation::per_leg(
-        SaturationScope::Total,
-        13.0,
-        &[2; 5],
-    )));
+    let mut c64 = balance_controller::<f64>(13.0);
     let mut c32 = balance_controller_f32(13.0);
     let mut g = c.benchmark_group("balance_step");
     g.bench_function("controller_f64", |b| {

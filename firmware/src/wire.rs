@@ -10,6 +10,11 @@
 //! - `mark <item>`: the profile run entering an item (see `check --trace`);
 //! - `done <1|0>`: the end of the run, and whether every loop and item ran.
 
+/// Bytes the image paints below the stack pointer before each measured call: several
+/// times what the deepest item uses (the batch filter step, about 4.6 kB). A `cost`
+/// line's stack figure that reaches it is not a measurement, and `check` fails it.
+pub const STACK_PROBE_BYTES: usize = 16 * 1024;
+
 /// One line being built; too long a line is cut (never overflows).
 pub struct Line {
     buf: [u8; 256],

@@ -22,21 +22,20 @@
 )]
 
 use exodyn_examples::{
-    aquatic_emulator, balance_controller_f32, exodyn_aquatic_tick_f32, exodyn_balance_step_f32,
-    exodyn_pdrama_step_f32, pdrama_filter, KongLeftLeg, KongRightLeg, PdramaEkf,
+    aquatic_emulator, balance_controller, balance_controller_f32, exodyn_aquatic_tick_f32,
+    exodyn_balance_step_f32, exodyn_pdrama_step_f32, pdrama_filter, KongLeftLeg, KongRightLeg,
+    PdramaEkf,
 };
 use exodyn_generated::{cass5, kong7, pdrama};
 use exodyn_runtime::aquatic::{
     AquaticEmulator, AquaticInput, AquaticOutput, Leg, LegModels, LegSensors,
 };
-use exodyn_runtime::control::{
-    BalanceController, BalanceGains, BalanceInput, BalanceOutput, Saturation, SaturationScope,
-};
+use exodyn_runtime::control::{BalanceController, BalanceInput, BalanceOutput};
 use exodyn_runtime::linalg::{Scalar, Vector};
 use exodyn_runtime::safety::{
     Channel, CommandSource, FaultCode, Frame, Opposition, SafeCommand, SafetyConfig, Supervisor,
 };
-use exodyn_runtime::{DragMode, LqrDesign, Real, RigidBodyDynamics};
+use exodyn_runtime::{DragMode, Real, RigidBodyDynamics};
 
 /// xorshift64*, seeded per case.
 struct Rng(u64);
@@ -143,18 +142,10 @@ impl Balance<f32> {
 }
 
 impl Balance<f64> {
-    /// The same controller in `f64`, built from the runtime as the examples do.
+    /// The same controller in `f64`.
     fn new() -> Self {
-        let model = cass5::Model::<f64>::new();
-        let gains = BalanceGains::from_lqr(&model.lqr_split_stiffness(), &model.lqr_kd());
-        let mut controller = BalanceController::new(model, gains);
-        controller.set_saturation(Some(Saturation::per_leg(
-            SaturationScope::Total,
-            13.0,
-            &[2; 5],
-        )));
         Balance {
-            controller,
+            controller: balance_controller(13.0),
             step: |c, q, qd| c.step(&BalanceInput::upright(Vector::from(*q), Vector::from(*qd))),
         }
     }

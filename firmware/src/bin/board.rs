@@ -151,10 +151,7 @@ mod image {
 
     const PAINT: u32 = 0x5afe_57ac;
 
-    /// Bytes painted below the stack pointer before each measured call: several times
-    /// what the deepest item uses (the batch filter step, about 4.6 kB); `check` fails
-    /// a figure that reaches it.
-    const PROBE_BYTES: usize = 16 * 1024;
+    use exodyn_firmware::wire::STACK_PROBE_BYTES as PROBE_BYTES;
 
     /// The stack below the caller's stack pointer, painted for one measured call.
     #[derive(Clone, Copy)]

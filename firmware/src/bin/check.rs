@@ -58,9 +58,8 @@ mod host {
     pub const BUDGETS_US: &[(&str, f64)] =
         &[("balance", 100.0), ("aquatic", 100.0), ("pdrama", 135.0)];
 
-    /// `check` fails a stack figure that reaches the image's painted probe (the same
-    /// constant in `board.rs`).
-    const PROBE_BYTES: u64 = 16 * 1024;
+    /// `check` fails a stack figure that reaches the image's painted probe.
+    const PROBE_BYTES: u64 = exodyn_firmware::wire::STACK_PROBE_BYTES as u64;
 
     /// Clock of the modelled STM32F405 (Hz).
     const CLOCK_HZ: f64 = 168e6;
