@@ -58,6 +58,17 @@ pub fn all_finite<T: Scalar, const R: usize, const C: usize>(m: &Matrix<T, R, C>
     m.as_slice().iter().all(|x| Real::is_finite(*x))
 }
 
+/// Whether every entry on or below the diagonal of `m` is finite: of a symmetric matrix,
+/// whether it is finite, at about half the cost of [`all_finite`].
+pub fn lower_finite<T: Scalar, const N: usize>(m: &Matrix<T, N, N>) -> bool {
+    // Column by column (nalgebra's storage), from the diagonal down.
+    (0..N).all(|c| {
+        m.as_slice()[c * N + c..(c + 1) * N]
+            .iter()
+            .all(|x| Real::is_finite(*x))
+    })
+}
+
 /// The `L D Lᵀ` factorisation of a symmetric positive-definite matrix (`L` unit lower
 /// triangular, `D` diagonal), without square roots: what the filter solves with and
 /// checks positive definiteness by. Reads the lower triangle only.

@@ -331,7 +331,7 @@ fn a_covariance_that_stops_being_positive_definite_is_reset() {
     for (u, z) in trajectory(50, SIGMA, 3) {
         e.predict(&m, &u);
         e.update_batch(&m, &z, &u, &[true; 3]);
-        assert!(nalgebra::Cholesky::new(*e.covariance()).is_some());
+        assert!(nalgebra::Cholesky::new(e.covariance()).is_some());
     }
     assert!(e.stats().recoveries > 0);
     assert!(e.state().iter().all(|x| x.is_finite()));

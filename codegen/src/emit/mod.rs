@@ -8,8 +8,9 @@
 //!
 //! # Calling convention of emitted functions
 //!
-//! Inputs are fixed-size arrays by reference (`q: &[T; N]`), destructured into named
-//! locals, so nothing is ever indexed. A function with one output returns it by value
+//! Inputs are fixed-size arrays or matrices by reference (`q: &[T; N]`,
+//! `p: &[[T; C]; R]`), destructured into named locals (`_` where unused), so nothing is
+//! ever indexed. A function with one output returns it by value
 //! (`T`, `[T; N]` or `[[T; C]; R]`, row-major); a function with several outputs takes one
 //! `&mut` array per output, named after it, and returns nothing.
 //!
@@ -30,6 +31,21 @@
 //! });
 //! let code = file.render(&g).unwrap();
 //! assert!(code.contains("pub fn gravity_torque<T: exodyn_runtime::Real>(q: &[T; 1]) -> T"));
+//! // A matrix input: the trace of a 2×2 matrix reads its diagonal only.
+//! let p: Vec<Vec<_>> = (0..2)
+//!     .map(|i| (0..2).map(|j| g.symbol(&format!("p{i}{j}"), SymbolKind::Input)).collect())
+//!     .collect::<Result<_, _>>()?;
+//! let trace = g.add(p[0][0], p[1][1]);
+//! let mut file = RustFile::new("trace (hand-written)", b"");
+//! file.function(Function {
+//!     name: "trace".into(),
+//!     doc: String::new(),
+//!     inputs: vec![Input::matrix("p", &p)],
+//!     outputs: vec![Quantity::scalar("t", trace)],
+//! });
+//! let code = file.render(&g).unwrap();
+//! assert!(code.contains("p: &[[T; 2]; 2]"));
+//! assert!(code.contains("let [[p00, _], [_, p11]] = *p;"));
 //! // A symbol that no input provides is an error naming it.
 //! let m = g.symbol("m", SymbolKind::Parameter)?;
 //! let bad = g.mul(m, s);
@@ -55,15 +71,18 @@ use crate::text::{one_line, sha256_hex, to_identifier as ident};
 pub const GENERATOR_VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// One input argument of an emitted function: a fixed-size array of symbols
-/// (`q: &[T; N]`), or one symbol passed by value (`beta_b: T`, [`Input::scalar`]).
+/// (`q: &[T; N]`), a row-major matrix of them (`p: &[[T; C]; R]`, [`Input::matrix`]), or
+/// one symbol passed by value (`beta_b: T`, [`Input::scalar`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Input {
     /// Argument name, e.g. `q`.
     pub name: String,
-    /// The symbol at each position of the array.
+    /// The symbol at each position of the array (row-major for a matrix).
     pub symbols: Vec<Id>,
     /// Passed by value: one symbol, the argument named after it.
     pub scalar: bool,
+    /// A matrix of this many columns (`symbols.len()` a multiple of it), else an array.
+    pub columns: Option<usize>,
 }
 
 impl Input {
@@ -73,6 +92,17 @@ impl Input {
             name: name.to_string(),
             symbols,
             scalar: false,
+            columns: None,
+        }
+    }
+
+    /// A matrix argument `name: &[[T; C]; R]` of `rows` (each of `C` symbols).
+    pub fn matrix(name: &str, rows: &[Vec<Id>]) -> Input {
+        Input {
+            name: name.to_string(),
+            symbols: rows.iter().flatten().copied().collect(),
+            scalar: false,
+            columns: Some(rows.first().map_or(0, Vec::len)),
         }
     }
 
@@ -82,6 +112,7 @@ impl Input {
             name: name.to_string(),
             symbols: vec![symbol],
             scalar: true,
+            columns: None,
         }
     }
 }

@@ -45,6 +45,18 @@ pub(super) fn function(
         }
         arg_names.push(arg);
         graph.check_ids(&input.symbols).map_err(sym_err)?;
+        if let Some(c) = input.columns {
+            if c == 0 || input.symbols.len() % c != 0 || input.scalar {
+                return Err(EmitError::Internal {
+                    message: format!(
+                        "function `{fname}`: matrix input `{}` of {} symbols in rows of {c}",
+                        input.name,
+                        input.symbols.len()
+                    ),
+                    tokens: String::new(),
+                });
+            }
+        }
         if input.scalar && input.symbols.len() != 1 {
             return Err(EmitError::NotASymbol {
                 function: fname.clone(),
@@ -159,16 +171,34 @@ pub(super) fn function(
             params.push(quote! { #arg_ident: T });
             continue;
         }
-        params.push(quote! { #arg_ident: &[T; #n] });
-        if any_used {
-            let pattern = input.symbols.iter().map(|&id| match graph.as_symbol(id) {
+        let pattern: Vec<TokenStream> = input
+            .symbols
+            .iter()
+            .map(|&id| match graph.as_symbol(id) {
                 Some(s) if used.contains(&s) => {
                     let local = make_ident(symbol_local[&s].clone());
                     quote! { #local }
                 }
                 _ => quote! { _ },
-            });
-            unpack.push(quote! { let [#(#pattern),*] = *#arg_ident; });
+            })
+            .collect();
+        let pattern = match input.columns {
+            Some(c) => {
+                let (r, c_lit) = (
+                    Literal::usize_unsuffixed(input.symbols.len() / c),
+                    Literal::usize_unsuffixed(c),
+                );
+                params.push(quote! { #arg_ident: &[[T; #c_lit]; #r] });
+                let rows = pattern.chunks(c).map(|row| quote! { [#(#row),*] });
+                quote! { [#(#rows),*] }
+            }
+            None => {
+                params.push(quote! { #arg_ident: &[T; #n] });
+                quote! { [#(#pattern),*] }
+            }
+        };
+        if any_used {
+            unpack.push(quote! { let #pattern = *#arg_ident; });
         }
     }
 
@@ -497,6 +527,13 @@ fn doc_lines(graph: &Graph, f: &Function) -> Vec<String> {
         // No brackets: rustdoc would take `[`x`]` for a link.
         if input.scalar {
             doc.push(format!(" - `{}`: a scalar", input.name));
+        } else if let Some(c) = input.columns {
+            doc.push(format!(
+                " - `{}`: {}×{c} matrix, row-major: {}",
+                input.name,
+                input.symbols.len() / c,
+                symbols.join(", ")
+            ));
         } else {
             doc.push(format!(" - `{}`: {}", input.name, symbols.join(", ")));
         }

@@ -1,8 +1,10 @@
 //! State-space systems (`description::system`) to code: the formulas built into one
 //! symbolic graph, a continuous system discretised (forward Euler or Heun), the
 //! Jacobians `F = ∂f/∂x`, `H = ∂h/∂x` (and `∂f/∂u` when asked) differentiated on that
-//! graph, and a module with `f`, `h`, their Jacobians, the names, and a `System<T>`
-//! implementing the runtime's `EkfModel`.
+//! graph, the filter's covariance kernels traced on the same graph (`F P Fᵀ + Q` with
+//! `F`'s zeros and constants folded, the scalar update's rank-one step and `P h` over
+//! each row of `H`'s structural non-zeros, the `L D Lᵀ` pivots), and a module with `f`, `h`, their Jacobians, the kernels, the names, and a
+//! `System<T>` implementing the runtime's `EkfModel`.
 
 use std::collections::BTreeMap;
 
@@ -173,6 +175,220 @@ fn build(g: &mut Graph, f: &Formula, env: &BTreeMap<String, Id>) -> Result<Id, G
     })
 }
 
+/// A prefix for fresh symbols `{prefix}_…` that no symbol of `g` starts with: `base`,
+/// lengthened by `_` until unused.
+fn fresh_prefix(g: &Graph, base: &str) -> String {
+    let mut prefix = base.to_string();
+    while g
+        .symbols()
+        .any(|(_, s)| s.name.starts_with(&format!("{prefix}_")))
+    {
+        prefix.push('_');
+    }
+    prefix
+}
+
+/// A square matrix input of fresh symbols `{prefix}_{c}_{r}` (all `n²`, so that the
+/// argument is a plain `[[T; n]; n]`) holding a symmetric matrix column by column, as
+/// nalgebra stores it (`[c][r]` is row r, column c), and the matrix read from its lower
+/// triangle (`r ≥ c`).
+fn symmetric_input(
+    g: &mut Graph,
+    name: &str,
+    prefix: &str,
+    n: usize,
+) -> Result<(Input, Vec<Vec<Id>>), GenerateError> {
+    let rows = (0..n)
+        .map(|a| {
+            (0..n)
+                .map(|b| {
+                    g.symbol(&format!("{prefix}_{a}_{b}"), SymbolKind::Input)
+                        .map_err(symbolic)
+                })
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let lower = (0..n)
+        .map(|a| (0..n).map(|b| rows[a.min(b)][a.max(b)]).collect())
+        .collect();
+    Ok((Input::matrix(name, &rows), lower))
+}
+
+/// A vector input of fresh symbols `{prefix}_{a}`.
+fn vector_input(
+    g: &mut Graph,
+    name: &str,
+    prefix: &str,
+    n: usize,
+) -> Result<(Input, Vec<Id>), GenerateError> {
+    let v = (0..n)
+        .map(|a| {
+            g.symbol(&format!("{prefix}_{a}"), SymbolKind::Input)
+                .map_err(symbolic)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((Input::array(name, v.clone()), v))
+}
+
+/// One kernel function: name, doc, inputs after `x`, `u` (and `p`) when it takes them,
+/// outputs.
+struct Kernel {
+    name: String,
+    doc: String,
+    takes_state: bool,
+    inputs: Vec<Input>,
+    output: Quantity,
+}
+
+/// The extended Kalman filter's covariance kernels for the `n` states, traced on `g`
+/// where `fx` is `F` and `hx` is `H`: straight-line code in place of the runtime's
+/// dense loops. The kernels share one set of covariance symbols (each binds it as its
+/// `cov`) and read only its lower triangle.
+fn covariance_kernels(
+    g: &mut Graph,
+    fx: &[Vec<Id>],
+    hx: &[Vec<Id>],
+    n: usize,
+) -> Result<Vec<Kernel>, GenerateError> {
+    // `F P Fᵀ + Q` as `G = F P`, then the lower triangle of `G Fᵀ`: zeros of F drop out
+    // of every sum, ones leave their factor alone.
+    let prefix = fresh_prefix(g, "cov");
+    let (cov_in, p) = symmetric_input(g, "cov", &prefix, n)?;
+    let prefix = fresh_prefix(g, "noise");
+    let (noise_in, q) = symmetric_input(g, "noise", &prefix, n)?;
+    let fp: Vec<Vec<Id>> = (0..n)
+        .map(|a| {
+            (0..n)
+                .map(|l| {
+                    let terms: Vec<Id> = (0..n).map(|k| g.mul(fx[a][k], p[k][l])).collect();
+                    g.sum(&terms)
+                })
+                .collect()
+        })
+        .collect();
+    let mut predicted = Vec::with_capacity(n * (n + 1) / 2);
+    for a in 0..n {
+        for b in 0..=a {
+            let mut terms: Vec<Id> = (0..n).map(|l| g.mul(fp[a][l], fx[b][l])).collect();
+            terms.push(q[a][b]);
+            predicted.push(g.sum(&terms));
+        }
+    }
+    // The measurement update's step along P h: P − a (P h)(P h)ᵀ, dx + b P h.
+    let prefix = fresh_prefix(g, "ph");
+    let (ph_in, ph) = vector_input(g, "ph", &prefix, n)?;
+    let prefix = fresh_prefix(g, "scalars");
+    let (scalars_in, scalars) = vector_input(g, "scalars", &prefix, 2)?;
+    let prefix = fresh_prefix(g, "dx");
+    let (dx_in, dx) = vector_input(g, "dx", &prefix, n)?;
+    let k: Vec<Id> = ph.iter().map(|&v| g.mul(v, scalars[0])).collect();
+    let step: Vec<Id> = ph.iter().map(|&v| g.mul(v, scalars[1])).collect();
+    let mut updated = Vec::with_capacity(n * (n + 1) / 2 + n);
+    for a in 0..n {
+        for b in 0..=a {
+            let t = g.mul(k[a], ph[b]);
+            updated.push(g.sub(p[a][b], t));
+        }
+    }
+    for a in 0..n {
+        updated.push(g.add(dx[a], step[a]));
+    }
+    // Per measurement j: P hⱼ, hⱼ P hⱼ and hⱼ dx over the row's structural non-zeros,
+    // its constant entries folded.
+    let prefix = fresh_prefix(g, "hrow");
+    let (hrow_in, hrow) = vector_input(g, "hrow", &prefix, n)?;
+    let mut columns = Vec::with_capacity(hx.len());
+    for (j, row) in hx.iter().enumerate() {
+        if hx[..j].contains(row) {
+            // A row met before: the filter takes this measurement with that one.
+            continue;
+        }
+        let h: Vec<Option<Id>> = row
+            .iter()
+            .zip(&hrow)
+            .map(|(&e, &sym)| match g.as_constant(e) {
+                Some(0.0) => None,
+                Some(_) => Some(e),
+                None => Some(sym),
+            })
+            .collect();
+        let mut out: Vec<Id> = (0..n)
+            .map(|a| {
+                let terms: Vec<Id> = (0..n)
+                    .filter_map(|c| h[c].map(|hc| g.mul(p[a][c], hc)))
+                    .collect();
+                g.sum(&terms)
+            })
+            .collect();
+        let hph: Vec<Id> = (0..n)
+            .filter_map(|c| h[c].map(|hc| g.mul(hc, out[c])))
+            .collect();
+        let hdx: Vec<Id> = (0..n)
+            .filter_map(|c| h[c].map(|hc| g.mul(hc, dx[c])))
+            .collect();
+        let (hph, hdx) = (g.sum(&hph), g.sum(&hdx));
+        out.push(hph);
+        out.push(hdx);
+        columns.push(Kernel {
+            name: format!("measurement_column_{j}"),
+            doc: format!(
+                "For measurement {j} (and any later one with the same row of `H`), from its row\n`hrow` of `H` (read where not structurally zero or constant), the lower triangle of\n`cov` (P) and the state change `dx`: `P h` (entries 0..N), `h P hᵀ` (N) and `h dx`\n(N + 1)."
+            ),
+            takes_state: false,
+            inputs: vec![cov_in.clone(), hrow_in.clone(), dx_in.clone()],
+            output: Quantity::vector("column", out),
+        });
+    }
+    // The pivots of P = L D Lᵀ, row by row (`runtime::linalg::Ldlt`'s order).
+    let a = &p;
+    let mut l = vec![vec![g.zero(); n]; n];
+    let mut d = Vec::with_capacity(n);
+    for j in 0..n {
+        let ld: Vec<Id> = (0..j).map(|k| g.mul(l[j][k], d[k])).collect();
+        let mut pivot = a[j][j];
+        for k in 0..j {
+            let t = g.mul(l[j][k], ld[k]);
+            pivot = g.sub(pivot, t);
+        }
+        d.push(pivot);
+        let one = g.one();
+        let inverse = g.div(one, pivot);
+        for i in j + 1..n {
+            let mut v = a[i][j];
+            for k in 0..j {
+                let t = g.mul(l[i][k], ld[k]);
+                v = g.sub(v, t);
+            }
+            l[i][j] = g.mul(v, inverse);
+        }
+    }
+    let mut kernels = vec![
+        Kernel {
+            name: "covariance_predict".into(),
+            doc: "The predicted covariance `F P Fᵀ + Q` from the lower triangles of `cov` (P) and\n`noise` (Q), `F = ∂f/∂x` at `(x, u)` unrolled over its structural non-zeros: the\nlower triangle, row by row.".into(),
+            takes_state: true,
+            inputs: vec![cov_in.clone(), noise_in],
+            output: Quantity::vector("lower", predicted),
+        },
+        Kernel {
+            name: "covariance_update".into(),
+            doc: "The measurement update's step from the lower triangle of `cov` (P), `ph` (P h),\n`scalars` (a, b) and `dx`: the lower triangle of `P − a (P h)(P h)ᵀ` row by row\n(entries 0..N(N+1)/2), then `dx + b P h`.".into(),
+            takes_state: false,
+            inputs: vec![cov_in.clone(), ph_in, scalars_in, dx_in.clone()],
+            output: Quantity::vector("lower", updated),
+        },
+        Kernel {
+            name: "covariance_pivots".into(),
+            doc: "The pivots `D` of `P = L D Lᵀ` from the lower triangle of `cov` (P): P is\npositive definite exactly when all are positive and finite (a non-finite entry\nmakes a later pivot non-finite).".into(),
+            takes_state: false,
+            inputs: vec![cov_in.clone()],
+            output: Quantity::vector("pivots", d),
+        },
+    ];
+    kernels.extend(columns);
+    Ok(kernels)
+}
+
 fn names_const(name: &str, doc: &str, names: &[String]) -> proc_macro2::TokenStream {
     let ident = format_ident!("{}", name);
     let n = Literal::usize_unsuffixed(names.len());
@@ -293,6 +509,7 @@ pub fn generate_system(
             vec![Quantity::matrix("h_x", &hx).map_err(symbolic)?],
         ),
     ];
+    let kernels = covariance_kernels(&mut g, &fx, &hx, x.len())?;
     if s.input_jacobian {
         let fu = g.jacobian(&f, &u).map_err(symbolic)?;
         functions.push((
@@ -327,7 +544,7 @@ pub fn generate_system(
             reason: e.to_string(),
         })
     })?;
-    file.item(items(s, &runtime, &runtime_path, &how));
+    file.item(items(s, &runtime, &runtime_path, &how, &hx));
     for (name, doc, outputs) in &functions {
         let mut inputs = vec![Input::array("x", x.clone()), Input::array("u", u.clone())];
         if !p.is_empty() {
@@ -339,6 +556,27 @@ pub fn generate_system(
             inputs,
             outputs: outputs.clone(),
         });
+    }
+    for k in kernels {
+        let mut inputs = Vec::new();
+        if k.takes_state {
+            inputs.push(Input::array("x", x.clone()));
+            inputs.push(Input::array("u", u.clone()));
+            if !p.is_empty() {
+                inputs.push(Input::array("p", p.clone()));
+            }
+        }
+        inputs.extend(k.inputs);
+        file.function(Function {
+            name: k.name.clone(),
+            doc: format!(
+                "{}\n\nA kernel of the filter for system `{}` ({how}), from `{}`. Matrix arguments\nare symmetric, column by column as nalgebra stores them; only entries on or below\nthe diagonal are read.",
+                k.doc, s.name, s.source
+            ),
+            inputs,
+            outputs: vec![k.output.clone()],
+        });
+        functions.push((k.name, String::new(), vec![k.output]));
     }
     let code = file.render(&g)?;
     Ok(GeneratedSystem {
@@ -354,6 +592,7 @@ fn items(
     runtime: &[String],
     rt: &syn::Path,
     how: &str,
+    hx: &[Vec<Id>],
 ) -> proc_macro2::TokenStream {
     let (n, m, u) = (s.states.len(), s.measurements.len(), s.inputs.len());
     let (n_lit, m_lit, u_lit) = (
@@ -362,6 +601,48 @@ fn items(
         Literal::usize_unsuffixed(u),
     );
     let p_lit = Literal::usize_unsuffixed(runtime.len());
+    let n1_lit = Literal::usize_unsuffixed(n + 1);
+    let n2_lit = Literal::usize_unsuffixed(n + 2);
+    let lower_len = Literal::usize_unsuffixed(n * (n + 1) / 2);
+    // The lower triangle, row by row, into nalgebra's column-major storage.
+    let store_lower = (0..n)
+        .flat_map(|a| (0..=a).map(move |b| (a, b)))
+        .enumerate()
+        .map(|(i, (a, b))| {
+            let (i, a, b) = (
+                Literal::usize_unsuffixed(i),
+                Literal::usize_unsuffixed(a),
+                Literal::usize_unsuffixed(b),
+            );
+            quote! { p.data.0[#b][#a] = lower[#i]; }
+        })
+        .collect::<Vec<_>>();
+    // The diagonal's places in a lower triangle stored row by row.
+    let diagonal = (0..n).map(|a| Literal::usize_unsuffixed(a * (a + 3) / 2));
+    // Rows of H that are one expression (the same node of the hash-consed graph).
+    let first_arms = (0..m).filter_map(|j| {
+        let first = (0..j).find(|&i| hx[i] == hx[j])?;
+        let (j, first) = (
+            Literal::usize_unsuffixed(j),
+            Literal::usize_unsuffixed(first),
+        );
+        Some(quote! { #j => #first, })
+    });
+    let next_arms = (0..m).filter_map(|j| {
+        let next = (j + 1..m).find(|&i| hx[i] == hx[j])?;
+        let (j, next) = (
+            Literal::usize_unsuffixed(j),
+            Literal::usize_unsuffixed(next),
+        );
+        Some(quote! { #j => Some(#next), })
+    });
+    // Each measurement's column kernel: its row's first measurement's.
+    let column_arms = (0..m).map(|j| {
+        let first = (0..j).find(|&i| hx[i] == hx[j]).unwrap_or(j);
+        let f = format_ident!("measurement_column_{}", first);
+        let j = Literal::usize_unsuffixed(j);
+        quote! { #j => #f(&p.data.0, h, dx), }
+    });
     let name = &s.name;
     let period = Literal::f64_unsuffixed(s.period);
     let defaults: Vec<_> = s
@@ -456,6 +737,66 @@ fn items(
             }
             fn h_jacobian(&self, x: &[T; #n_lit], u: &[T; #u_lit]) -> [[T; #n_lit]; #m_lit] {
                 h_jacobian(x, u #call)
+            }
+            // The kernels take nalgebra's column-major storage and read its lower
+            // triangle.
+            fn covariance_predict(
+                &self,
+                x: &[T; #n_lit],
+                u: &[T; #u_lit],
+                p: &mut #rt::linalg::Matrix<T, #n_lit, #n_lit>,
+                q: &#rt::linalg::Matrix<T, #n_lit, #n_lit>,
+            ) -> bool {
+                let lower = covariance_predict(x, u #call, &p.data.0, &q.data.0);
+                let finite = [#(lower[#diagonal]),*].iter().all(|v| <T as #rt::Real>::is_finite(*v));
+                if finite {
+                    #(#store_lower)*
+                }
+                finite
+            }
+            #[inline(never)]
+            fn covariance_update(
+                &self,
+                p: &mut #rt::linalg::Matrix<T, #n_lit, #n_lit>,
+                dx: &mut [T; #n_lit],
+                ph: &[T; #n_lit],
+                a: T,
+                b: T,
+            ) {
+                let lower = covariance_update(&p.data.0, ph, &[a, b], dx);
+                #(#store_lower)*
+                *dx = core::array::from_fn(|a| lower[#lower_len + a]);
+            }
+            fn covariance_column(
+                &self,
+                j: usize,
+                p: &#rt::linalg::Matrix<T, #n_lit, #n_lit>,
+                h: &[T; #n_lit],
+                dx: &[T; #n_lit],
+                ph: &mut [T; #n_lit],
+            ) -> (T, T) {
+                let c = match j {
+                    #(#column_arms)*
+                    _ => [T::lit(f64::NAN); #n2_lit],
+                };
+                *ph = core::array::from_fn(|a| c[a]);
+                (c[#n_lit], c[#n1_lit])
+            }
+            fn first_with_row(&self, j: usize) -> usize {
+                match j {
+                    #(#first_arms)*
+                    _ => j,
+                }
+            }
+            fn next_with_row(&self, j: usize) -> Option<usize> {
+                match j {
+                    #(#next_arms)*
+                    _ => None,
+                }
+            }
+            fn is_positive_definite(&self, p: &#rt::linalg::Matrix<T, #n_lit, #n_lit>) -> bool {
+                let zero = <T as #rt::Real>::zero();
+                covariance_pivots(&p.data.0).iter().all(|d| <T as #rt::Real>::is_finite(*d) && *d > zero)
             }
         }
     }

@@ -50,13 +50,11 @@ mod host {
         ("pdrama", 5e-2, 5e-4),
     ];
 
-    /// The most a loop's tick may cost in modelled µs: 10 % of its period (the target)
-    /// for the balance and aquatic ticks; for the PDRAMA tick, which misses the target
-    /// (BENCHMARKS.md), a regression guard at 27 % of its 500 µs (15 % above today's,
-    /// room for the few per cent code placement moves it). With a trace, a budgeted
-    /// item missing from it fails too.
+    /// The most a loop's tick may cost in modelled µs: 10 % of its period, the target
+    /// (1 kHz for the balance and aquatic ticks, 2 kHz for the PDRAMA tick). With a
+    /// trace, a budgeted item missing from it fails too.
     pub const BUDGETS_US: &[(&str, f64)] =
-        &[("balance", 100.0), ("aquatic", 100.0), ("pdrama", 135.0)];
+        &[("balance", 100.0), ("aquatic", 100.0), ("pdrama", 50.0)];
 
     /// `check` fails a stack figure that reaches the image's painted probe.
     const PROBE_BYTES: u64 = exodyn_firmware::wire::STACK_PROBE_BYTES as u64;

@@ -2,33 +2,47 @@
 //! 2007 implement: SEEDS S29–S31), written for fixed sizes and firmware:
 //!
 //! - time update: `x⁻ = f(x, u)`, `P⁻ = F P Fᵀ + Q`, `F = ∂f/∂x` at `(x, u)`;
-//! - measurement update: `S = H P⁻ Hᵀ + R`, `K = P⁻ Hᵀ S⁻¹`, `x = x⁻ + K (z − h(x⁻, u))`,
-//!   and the Joseph form `P = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ`, which stays symmetric
-//!   and positive semi-definite under rounding where `(I − K H) P⁻` does not;
-//! - `P` is symmetrised after every step;
+//! - batch measurement update: `S = H P⁻ Hᵀ + R`, `K = P⁻ Hᵀ S⁻¹`,
+//!   `x = x⁻ + K (z − h(x⁻, u))`, and the Joseph form
+//!   `P = (I − K H) P⁻ (I − K H)ᵀ + K R Kᵀ`, which stays symmetric and positive
+//!   semi-definite under rounding where `(I − K H) P⁻` does not;
+//! - sequential measurement update (diagonal `R`, for firmware): one scalar update per
+//!   measurement, `k = P h / s`, `P ← P − k (P h)ᵀ` (`O(N²)`). The gain comes from
+//!   `P h` and `s` in the same step, so the Joseph form's insensitivity to an error in
+//!   the gain buys nothing here, and its expanded scalar form cancels exactly where
+//!   this one does; positive definiteness is instead checked before every use (below).
+//!   Measurements whose rows of `H` are the same expression share one covariance step
+//!   ([`Ekf::update_sequential`]);
+//! - the covariance is kept as its lower triangle, which every step reads and writes
+//!   (so it is exactly symmetric); [`Ekf::covariance`] returns the symmetric matrix.
+//!   [`EkfModel`]'s kernels do the covariance arithmetic: generated systems bring
+//!   straight-line versions unrolled over `F`'s and `H`'s structure;
 //! - a measurement is used only where its mask is set, it is finite, and its normalised
 //!   innovation passes the gate (`ν² / S_jj` per measurement in the sequential update,
 //!   `νᵀ S⁻¹ ν` over the set in the batch update); every rejection is counted in
 //!   [`EkfStats`] and leaves the state untouched;
-//! - the sequential update is written for firmware: a measurement with `P h = 0`
-//!   carries no information and changes nothing, and the Joseph form of a scalar
-//!   update is evaluated as `P − (k wᵀ + w kᵀ)`, `w = P h − (s/2) k` (`O(N²)`;
-//!   algebraically the Joseph form for any `k`, so an error in `k` still changes `P`
-//!   only to second order);
 //! - before a measurement update computes a gain, `P` is checked for positive
-//!   definiteness (an `L D Lᵀ` factorisation) if it changed since the last check, and
-//!   reset to the initial covariance if it is not (the event counted): one
-//!   factorisation per cycle. A time update only propagates `P` (finite, checked); an
-//!   updated `P` that is not finite is reset at once. A non-finite prediction leaves
-//!   state and covariance as they were.
+//!   definiteness (the pivots of an `L D Lᵀ` factorisation) if it changed since the
+//!   last check, and reset to the initial covariance if it is not (the event counted):
+//!   one factorisation per cycle. A time update only propagates `P` (its variances
+//!   finite, checked); an updated `P` that is not finite is reset at once. A
+//!   non-finite prediction leaves state and covariance as they were.
 //!
 //! `N` states, `M` measurements, `U` inputs.
 
-use crate::linalg::{all_finite, from_rows, Ldlt, Matrix, Scalar, Vector};
+use crate::linalg::{all_finite, from_rows, lower_finite, Ldlt, Matrix, Scalar, Vector};
 use crate::Real;
 
 /// A discrete-time system `x_{k+1} = f(x_k, u_k)`, `z_k = h(x_k, u_k)` with its state
 /// Jacobians, row-major as generated code returns them.
+///
+/// The covariance kernels and the row structure have dense, structure-blind defaults;
+/// generated systems replace them by straight-line code unrolled at generation time
+/// (`F`'s and `H`'s structural zeros and constant entries folded) and by the rows of `H`
+/// they know to be the same expression, which is what makes the filter cheap enough for
+/// a 2 kHz firmware loop. An implementation must give the defaults' results up to
+/// rounding. Every kernel reads a covariance from its lower triangle only (the filter's
+/// storage; the upper triangle is not kept) and writes only that.
 pub trait EkfModel<const N: usize, const M: usize, const U: usize> {
     /// The scalar type.
     type Real: Scalar;
@@ -40,6 +54,95 @@ pub trait EkfModel<const N: usize, const M: usize, const U: usize> {
     fn h(&self, x: &[Self::Real; N], u: &[Self::Real; U]) -> [Self::Real; M];
     /// `H = ∂h/∂x` (M×N).
     fn h_jacobian(&self, x: &[Self::Real; N], u: &[Self::Real; U]) -> [[Self::Real; N]; M];
+
+    /// The time update of the covariance: replaces `p` by `F P Fᵀ + Q`, `F = ∂f/∂x` at
+    /// `(x, u)`, if its diagonal is finite, and returns whether it did (`p` unchanged if
+    /// not). A non-finite entry of `F` makes its row's variance non-finite (IEEE
+    /// arithmetic: `∞ · 0` is NaN); a non-finite entry off the diagonal otherwise fails
+    /// the positive-definiteness check before the covariance is used.
+    fn covariance_predict(
+        &self,
+        x: &[Self::Real; N],
+        u: &[Self::Real; U],
+        p: &mut Matrix<Self::Real, N, N>,
+        q: &Matrix<Self::Real, N, N>,
+    ) -> bool {
+        let f = from_rows(&self.f_jacobian(x, u));
+        let predicted = f * mirrored(p) * f.transpose() + mirrored(q);
+        let finite = predicted.diagonal().iter().all(|v| Real::is_finite(*v));
+        if finite {
+            *p = predicted;
+        }
+        finite
+    }
+
+    /// For measurement `j` with Jacobian row `h` and the state change `dx` so far:
+    /// `P h` into `ph`, and `(h P hᵀ, h dx)`.
+    fn covariance_column(
+        &self,
+        j: usize,
+        p: &Matrix<Self::Real, N, N>,
+        h: &[Self::Real; N],
+        dx: &[Self::Real; N],
+        ph: &mut [Self::Real; N],
+    ) -> (Self::Real, Self::Real) {
+        let _ = j;
+        let zero = <Self::Real as Real>::zero();
+        for (a, v) in (0..N).zip(ph.iter_mut()) {
+            *v = zero;
+            for (c, &hc) in (0..N).zip(h) {
+                *v += p[(a.max(c), a.min(c))] * hc;
+            }
+        }
+        let dot = |v: &[Self::Real; N]| h.iter().zip(v).fold(zero, |acc, (a, b)| acc + *a * *b);
+        (dot(ph), dot(dx))
+    }
+
+    /// The measurement update's step along `ph` (= P h): `P ← P − a ph phᵀ` and
+    /// `dx ← dx + b ph` (one scalar update: `a = 1/s`, `b = ν/s`).
+    fn covariance_update(
+        &self,
+        p: &mut Matrix<Self::Real, N, N>,
+        dx: &mut [Self::Real; N],
+        ph: &[Self::Real; N],
+        a: Self::Real,
+        b: Self::Real,
+    ) {
+        let ph = Vector::from(*ph);
+        // nalgebra's symmetric rank-one update: the lower triangle only.
+        let (one, minus_one) = (<Self::Real as Real>::one(), -<Self::Real as Real>::one());
+        p.syger(minus_one, &(ph * a), &ph, one);
+        for (d, v) in dx.iter_mut().zip(ph.iter()) {
+            *d += *v * b;
+        }
+    }
+
+    /// Whether `p` is positive definite: finite, and every pivot of its `L D Lᵀ`
+    /// factorisation positive and finite.
+    fn is_positive_definite(&self, p: &Matrix<Self::Real, N, N>) -> bool {
+        lower_finite(p) && Ldlt::new(p).is_some()
+    }
+
+    /// The first measurement whose row of `H` is the same expression as row `j`'s (so
+    /// equal for every `x` and `u`): `j` unless an earlier one is.
+    fn first_with_row(&self, j: usize) -> usize {
+        j
+    }
+
+    /// The next measurement after `j` whose row of `H` is the same expression as row
+    /// `j`'s, if any. With [`first_with_row`](Self::first_with_row) it must describe
+    /// chains: every measurement is its chain's first or reached from it.
+    fn next_with_row(&self, j: usize) -> Option<usize> {
+        let _ = j;
+        None
+    }
+}
+
+/// The symmetric matrix of `p`'s lower triangle.
+fn mirrored<T: Scalar, const N: usize>(p: &Matrix<T, N, N>) -> Matrix<T, N, N> {
+    let mut m = *p;
+    m.fill_upper_triangle_with_lower_triangle();
+    m
 }
 
 /// What the filter has done and refused to do since it was built.
@@ -95,18 +198,22 @@ impl<T: Scalar, const M: usize> UpdateReport<T, M> {
 #[derive(Clone, Debug)]
 pub struct Ekf<T: Scalar, const N: usize, const M: usize> {
     x: Vector<T, N>,
+    /// The covariance: its lower triangle (the upper one is not kept up to date).
     p: Matrix<T, N, N>,
     p0: Matrix<T, N, N>,
     q: Matrix<T, N, N>,
     r: Matrix<T, M, M>,
     /// Whether `r` is diagonal (a cheaper `K R Kᵀ`).
-    r_diagonal: bool,
+    r_is_diagonal: bool,
+    /// The diagonal of `r` (the sequential update's variances).
+    r_diagonal: [T; M],
     gate: Option<T>,
     stats: EkfStats<M>,
     /// Whether `p` changed since it was last checked for positive definiteness.
     unchecked: bool,
 }
 
+/// `(p + pᵀ) / 2`.
 fn symmetrise<T: Scalar, const N: usize>(p: &Matrix<T, N, N>) -> Matrix<T, N, N> {
     (p + p.transpose()) * <T as Real>::lit(0.5)
 }
@@ -115,14 +222,16 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     /// A filter at `x0` with covariance `p0`, process noise `q` and measurement noise `r`
     /// (covariances; `p0` is also what the covariance is reset to), no gate.
     pub fn new(x0: [T; N], p0: Matrix<T, N, N>, q: Matrix<T, N, N>, r: Matrix<T, M, M>) -> Self {
-        let r_diagonal = (0..M).all(|i| (0..M).all(|j| i == j || r[(i, j)] == <T as Real>::zero()));
+        let r_is_diagonal =
+            (0..M).all(|i| (0..M).all(|j| i == j || r[(i, j)] == <T as Real>::zero()));
         Self {
             x: Vector::from(x0),
             p: symmetrise(&p0),
             p0: symmetrise(&p0),
             q: symmetrise(&q),
             r: symmetrise(&r),
-            r_diagonal,
+            r_is_diagonal,
+            r_diagonal: core::array::from_fn(|j| r[(j, j)]),
             gate: None,
             stats: EkfStats {
                 predictions: 0,
@@ -159,10 +268,11 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         self.x.into()
     }
 
-    /// The error covariance. Checked for positive definiteness before every update uses
-    /// it, so after a [`predict`](Self::predict) or an update it may not be yet.
-    pub fn covariance(&self) -> &Matrix<T, N, N> {
-        &self.p
+    /// The error covariance (the filter keeps its lower triangle; this is the symmetric
+    /// matrix). Checked for positive definiteness before every update uses it, so after
+    /// a [`predict`](Self::predict) or an update it may not be yet.
+    pub fn covariance(&self) -> Matrix<T, N, N> {
+        mirrored(&self.p)
     }
 
     /// The counters.
@@ -195,21 +305,30 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
 
     /// Checks the covariance before an update uses it, if it changed since the last
     /// check.
-    fn check_before_update(&mut self) -> bool {
-        self.unchecked && self.recover()
+    fn check_before_update<S, const U: usize>(&mut self, model: &S) -> bool
+    where
+        S: EkfModel<N, M, U, Real = T>,
+    {
+        self.unchecked && self.recover(model)
     }
 
     /// After an update that changed the covariance: it is checked before the next
     /// update, and reset at once if it overflowed.
-    fn updated(&mut self) -> bool {
+    fn updated<S, const U: usize>(&mut self, model: &S) -> bool
+    where
+        S: EkfModel<N, M, U, Real = T>,
+    {
         self.unchecked = true;
-        !all_finite(&self.p) && self.recover()
+        !lower_finite(&self.p) && self.recover(model)
     }
 
     /// Resets the covariance to its initial value if it is not positive definite.
-    fn recover(&mut self) -> bool {
+    fn recover<S, const U: usize>(&mut self, model: &S) -> bool
+    where
+        S: EkfModel<N, M, U, Real = T>,
+    {
         self.unchecked = false;
-        let healthy = all_finite(&self.p) && Ldlt::new(&self.p).is_some();
+        let healthy = model.is_positive_definite(&self.p);
         if !healthy {
             self.p = self.p0;
             self.stats.recoveries = self.stats.recoveries.saturating_add(1);
@@ -228,15 +347,11 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     {
         let x: [T; N] = self.x.into();
         let fx = Vector::from(model.f(&x, u));
-        let f = from_rows(&model.f_jacobian(&x, u));
-        // (F P) Fᵀ + Q, symmetrised: exactly symmetric whatever the rounding.
-        let p = symmetrise(&(f * self.p * f.transpose() + self.q));
-        if !(all_finite(&fx) && all_finite(&p)) {
+        if !(all_finite(&fx) && model.covariance_predict(&x, u, &mut self.p, &self.q)) {
             self.stats.failed_predictions = self.stats.failed_predictions.saturating_add(1);
             return false;
         }
         self.x = fx;
-        self.p = p;
         self.stats.predictions = self.stats.predictions.saturating_add(1);
         self.unchecked = true;
         true
@@ -283,7 +398,16 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
 
     /// The measurement update, one measurement at a time (each a scalar update with its
     /// own gate; `R`'s off-diagonal entries are ignored, which is exact for the diagonal
-    /// `R` this form is for). `h` and `H` are evaluated once, at the prediction.
+    /// `R` this form is for). `h` and `H` are evaluated once, at the prediction; a
+    /// measurement whose `h`, row of `H` or innovation variance is not finite is refused
+    /// (counted as non-finite).
+    ///
+    /// Measurements are taken in index order, except that those whose rows of `H` are
+    /// the same expression ([`EkfModel::next_with_row`]) are taken together, at the
+    /// first one's turn and in index order among themselves: each is gated on its own
+    /// sequential innovation and variance, and the accepted ones change the covariance
+    /// in one step along their common `P h`, exactly (in exact arithmetic) as one
+    /// scalar update after the other would.
     pub fn update_sequential<S, const U: usize>(
         &mut self,
         model: &S,
@@ -294,67 +418,70 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     where
         S: EkfModel<N, M, U, Real = T>,
     {
-        let zero = <T as Real>::zero();
+        let (zero, one) = (<T as Real>::zero(), <T as Real>::one());
         let mut report = UpdateReport::nothing();
-        report.recovered = self.check_before_update();
-        let Some((ok, hx, h)) = self.linearise(model, z, u, mask) else {
-            return report;
-        };
+        report.recovered = self.check_before_update(model);
+        let ok = self.admissible(z, mask);
+        let x: [T; N] = self.x.into();
+        let hx = model.h(&x, u);
+        let h = model.h_jacobian(&x, u);
         // Linearised about the prediction: the innovation of measurement j after the
-        // earlier ones is z_j − h_j(x⁻) − H_j (x − x⁻).
-        let prior = self.x;
-        for j in 0..M {
-            if !ok[j] {
+        // earlier ones is z_j − h_j(x⁻) − H_j dx, dx the state change so far.
+        let mut dx = [zero; N];
+        let mut changed = false;
+        for (first, row) in (0..M).zip(h.iter()) {
+            if model.first_with_row(first) != first {
                 continue;
             }
-            // Element access goes through nalgebra's column operations (`axpy`, `dot`,
-            // `syger`): hand-written element loops of these steps gave different bits on
-            // x86-64 at opt-level 3 with rustc 1.95 than at lower levels and on the
-            // Cortex-M4F (found by the firmware check; BENCHMARKS.md).
-            let hj = h.row(j).transpose();
-            // P h over h's non-zero entries (generated Jacobian rows are sparse).
-            let mut ph = Vector::<T, N>::zeros();
-            for (c, &hc) in (0..N).zip(hj.iter()) {
-                if hc != zero {
-                    ph.axpy(hc, &self.p.column(c), <T as Real>::one());
+            // The chain of measurements sharing this row h. After the accepted ones so
+            // far, P = P₀ − a ph phᵀ and dx = dx₀ + b ph (ph = P₀ h), so that P h = c ph,
+            // h P hᵀ = hph and h dx = hdx: one scalar update of variance s and
+            // innovation ν adds c²/s to a and c ν/s to b, adds hph ν/s to hdx, and
+            // scales c and hph by r/s (= 1 − hph/s).
+            let mut ph = [zero; N];
+            let (mut hph, mut hdx) = model.covariance_column(first, &self.p, row, &dx, &mut ph);
+            let (mut a, mut b, mut c) = (zero, zero, one);
+            let mut next = Some(first);
+            while let Some(j) = next {
+                // Forward only: a model's chain cannot loop or leave the measurements.
+                next = model.next_with_row(j).filter(|&n| n > j && n < M);
+                if !ok[j] {
+                    continue;
                 }
+                let r = self.r_diagonal[j];
+                let s = hph + r;
+                let nu = z[j] - hx[j] - hdx;
+                if !(Real::is_finite(s) && s > zero && Real::is_finite(nu)) {
+                    self.stats.non_finite[j] = self.stats.non_finite[j].saturating_add(1);
+                    continue;
+                }
+                let inverse = one / s;
+                let nis = nu * nu * inverse;
+                report.nis[j] = nis;
+                if self.refuses(nis) {
+                    self.stats.gated[j] = self.stats.gated[j].saturating_add(1);
+                    continue;
+                }
+                report.used[j] = true;
+                report.innovation[j] = nu;
+                self.stats.used[j] = self.stats.used[j].saturating_add(1);
+                let c_inverse = c * inverse;
+                a += c * c_inverse;
+                b += nu * c_inverse;
+                hdx += hph * nu * inverse;
+                let rho = r * inverse;
+                hph *= rho;
+                c *= rho;
+                changed = true;
             }
-            let hph = hj.dot(&ph);
-            let hdx = hj.dot(&(self.x - prior));
-            let s = hph + self.r[(j, j)];
-            if !(Real::is_finite(s) && s > zero) {
-                self.stats.non_finite[j] = self.stats.non_finite[j].saturating_add(1);
-                continue;
+            if a != zero || b != zero {
+                model.covariance_update(&mut self.p, &mut dx, &ph, a, b);
             }
-            let nu = z[j] - hx[j] - hdx;
-            let nis = nu * nu / s;
-            report.nis[j] = nis;
-            if self.refuses(nis) {
-                self.stats.gated[j] = self.stats.gated[j].saturating_add(1);
-                continue;
-            }
-            report.used[j] = true;
-            report.innovation[j] = nu;
-            self.stats.used[j] = self.stats.used[j].saturating_add(1);
-            if ph.iter().all(|v| *v == zero) {
-                // k = 0: neither the state nor the covariance changes.
-                continue;
-            }
-            let inverse = <T as Real>::one() / s;
-            let k = ph * inverse;
-            // (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ = P − k phᵀ − ph kᵀ + s k kᵀ
-            //   = P − (k wᵀ + w kᵀ) with w = ph − (s/2) k, for any k.
-            let half_s = s * <T as Real>::lit(0.5);
-            let w = ph - k * half_s;
-            // In place on the lower triangle (nalgebra's symmetric rank-one updates),
-            // then mirrored: P stays exactly symmetric.
-            let minus_one = -<T as Real>::one();
-            self.p.syger(minus_one, &k, &w, <T as Real>::one());
-            self.p.syger(minus_one, &w, &k, <T as Real>::one());
-            self.p.fill_upper_triangle_with_lower_triangle();
-            self.x += k * nu;
         }
-        report.recovered |= self.updated();
+        if changed {
+            self.x += Vector::from(dx);
+            report.recovered |= self.updated(model);
+        }
         report
     }
 
@@ -372,7 +499,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     {
         let zero = <T as Real>::zero();
         let mut report = UpdateReport::nothing();
-        report.recovered = self.check_before_update();
+        report.recovered = self.check_before_update(model);
         let Some((ok, hx, mut h)) = self.linearise(model, z, u, mask) else {
             return report;
         };
@@ -393,7 +520,8 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
                 r[(j, j)] = <T as Real>::one();
             }
         }
-        let hp = h * self.p;
+        let p = mirrored(&self.p);
+        let hp = h * p;
         let s = hp * h.transpose() + r;
         let Some(chol) = Ldlt::new(&s) else {
             Self::count(&mut self.stats.non_finite, &ok);
@@ -410,12 +538,12 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         let k = chol.solve(&hp).transpose();
         let ikh = Matrix::<T, N, N>::identity() - k * h;
         // K R Kᵀ, a scaling of K's columns when R is diagonal.
-        let krk = if self.r_diagonal {
+        let krk = if self.r_is_diagonal {
             Matrix::<T, N, M>::from_fn(|i, j| k[(i, j)] * r[(j, j)]) * k.transpose()
         } else {
             k * r * k.transpose()
         };
-        self.p = symmetrise(&(ikh * self.p * ikh.transpose() + krk));
+        self.p = symmetrise(&(ikh * p * ikh.transpose() + krk));
         self.x += k * nu;
         for j in 0..M {
             if ok[j] {
@@ -424,7 +552,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
                 self.stats.used[j] = self.stats.used[j].saturating_add(1);
             }
         }
-        report.recovered |= self.updated();
+        report.recovered |= self.updated(model);
         report
     }
 }

@@ -279,6 +279,10 @@ impl<T: Real, const N: usize, const S: usize> Supervisor<T, N, S> {
             (0..S).zip(frame.channels.iter().zip(&c.channels).zip(ranges))
         {
             let flag = bit(i);
+            // The common case first: flagged valid, finite and in range.
+            if frame.valid & flag != 0 && v.is_finite() && v >= lo && v <= hi {
+                continue;
+            }
             let contact = *kind == Channel::Contact;
             let dropout = if contact {
                 FaultCode::CONTACT_DROPOUT
