@@ -266,30 +266,29 @@ fn pdramas_shared_rows_of_h_are_equal_and_chained() {
         let (x, u) = state(&mut rng);
         let h = m.h_jacobian(&x, &u);
         for j in 0..9 {
-            let first = m.first_with_row(j);
-            assert!(first <= j);
-            assert_eq!(h[first], h[j], "row {j} and its first {first}");
             if let Some(next) = m.next_with_row(j) {
                 assert!(next > j);
-                assert_eq!(m.first_with_row(next), first);
-                assert_eq!(h[next], h[j]);
+                assert_eq!(h[next], h[j], "rows {j} and {next}");
             }
         }
     }
     // Kamnik's shoulder and hip loads measure the same combination of the state.
-    assert_eq!(
-        (m.next_with_row(3), m.next_with_row(4), m.next_with_row(7)),
-        (Some(5), Some(6), Some(8))
-    );
-    assert_eq!((0..9).filter(|&j| m.first_with_row(j) == j).count(), 6);
+    let chains: Vec<_> = (0..9)
+        .filter_map(|j| m.next_with_row(j).map(|n| (j, n)))
+        .collect();
+    assert_eq!(chains, [(3, 5), (4, 6), (7, 8)]);
 }
 
-/// A cart (position, velocity) seen three times through its position (rows 0–2 the
-/// same: offsets differ) and once through its velocity; `CHAINED` declares the shared
-/// row, so that the filter takes rows 0–2 in one covariance step.
-struct Cart<const CHAINED: bool>;
+/// A cart (position, velocity) seen through its position three times (offsets differ)
+/// and once through a mix, with the chains its function declares.
+struct Cart(fn(usize) -> Option<usize>);
 
-impl<const CHAINED: bool> EkfModel<2, 4, 1> for Cart<CHAINED> {
+/// No chains.
+const PLAIN: Cart = Cart(|_| None);
+/// The shared row of measurements 0, 1, 2 chained.
+const CHAINED: Cart = Cart(|j| (j < 2).then_some(j + 1));
+
+impl EkfModel<2, 4, 1> for Cart {
     type Real = f64;
     fn f(&self, x: &[f64; 2], u: &[f64; 1]) -> [f64; 2] {
         [x[0] + 0.01 * x[1], x[1] + 0.01 * u[0]]
@@ -298,43 +297,71 @@ impl<const CHAINED: bool> EkfModel<2, 4, 1> for Cart<CHAINED> {
         [[1.0, 0.01], [0.0, 1.0]]
     }
     fn h(&self, x: &[f64; 2], _: &[f64; 1]) -> [f64; 4] {
-        [x[0], x[0] + 0.5, x[0] - 0.2, x[1]]
+        [x[0], x[0] + 0.5, x[0] - 0.2, x[1] + 0.3 * x[0]]
     }
     fn h_jacobian(&self, _: &[f64; 2], _: &[f64; 1]) -> [[f64; 2]; 4] {
-        [[1.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]]
-    }
-    fn first_with_row(&self, j: usize) -> usize {
-        if CHAINED && j < 3 {
-            0
-        } else {
-            j
-        }
+        [[1.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.3, 1.0]]
     }
     fn next_with_row(&self, j: usize) -> Option<usize> {
-        (CHAINED && j < 2).then_some(j + 1)
+        (self.0)(j)
     }
 }
 
-/// Chained measurements are gated on their own sequential innovations and change the
-/// filter as one scalar update after the other: the same decisions and, to rounding,
-/// the same estimates, with masks, non-finite values and a gate that bites.
-#[test]
-fn a_chain_of_shared_rows_is_the_sequential_update() {
+/// The same cart with its measurements in another order, `ORDER[k]` of `Cart` at `k`,
+/// and the position ones chained where they are: rows 0, 2 and 3 are the position.
+struct Shuffled<const CHAINED: bool>;
+
+const ORDER: [usize; 4] = [0, 3, 1, 2];
+
+impl<const CHAINED: bool> EkfModel<2, 4, 1> for Shuffled<CHAINED> {
+    type Real = f64;
+    fn f(&self, x: &[f64; 2], u: &[f64; 1]) -> [f64; 2] {
+        PLAIN.f(x, u)
+    }
+    fn f_jacobian(&self, x: &[f64; 2], u: &[f64; 1]) -> [[f64; 2]; 2] {
+        PLAIN.f_jacobian(x, u)
+    }
+    fn h(&self, x: &[f64; 2], u: &[f64; 1]) -> [f64; 4] {
+        let z = PLAIN.h(x, u);
+        ORDER.map(|k| z[k])
+    }
+    fn h_jacobian(&self, x: &[f64; 2], u: &[f64; 1]) -> [[f64; 2]; 4] {
+        let h = PLAIN.h_jacobian(x, u);
+        ORDER.map(|k| h[k])
+    }
+    fn next_with_row(&self, j: usize) -> Option<usize> {
+        match j {
+            0 if CHAINED => Some(2),
+            2 if CHAINED => Some(3),
+            _ => None,
+        }
+    }
+}
+
+/// Runs two filters on the same noisy data, the second seeing the measurements in the
+/// order `order` (its measurement k is the first's `order[k]`), and asserts that they
+/// make the same decisions and, to rounding, the same estimates, with masks, non-finite
+/// values and a gate that bites.
+fn same_filter<A, B>(a_model: &A, b_model: &B, order: [usize; 4])
+where
+    A: EkfModel<2, 4, 1, Real = f64>,
+    B: EkfModel<2, 4, 1, Real = f64>,
+{
     let sigma = [0.05, 0.2, 0.1, 0.3];
-    let new = || {
+    let new = |sigma: [f64; 4]| {
         let mut e =
             Ekf::<f64, 2, 4>::diagonal([0.0, 0.0], [1.0, 1.0], [1e-6, 1e-4], sigma.map(|s| s * s));
         e.set_gate(Some(6.0));
         e
     };
-    let (mut chained, mut plain) = (new(), new());
+    let (mut a, mut b) = (new(sigma), new(order.map(|k| sigma[k])));
     let mut rng = Rng(5);
     let (mut used, mut gated) = (0, 0);
     let mut truth = [0.3, -0.2];
     for k in 0..5000 {
         let u = [(0.01 * k as f64).sin()];
-        truth = Cart::<false>.f(&truth, &u);
-        let mut z = Cart::<false>.h(&truth, &u);
+        truth = PLAIN.f(&truth, &u);
+        let mut z = PLAIN.h(&truth, &u);
         for (j, v) in z.iter_mut().enumerate() {
             // Heavy tails: one in twenty measurements is an outlier the gate should stop.
             let outlier = if rng.uniform() < 0.05 { 20.0 } else { 1.0 };
@@ -344,31 +371,80 @@ fn a_chain_of_shared_rows_is_the_sequential_update() {
             z[1] = f64::NAN;
         }
         let mask = [k % 7 != 0, k % 5 != 0, true, k % 3 != 0];
-        chained.predict(&Cart::<true>, &u);
-        plain.predict(&Cart::<false>, &u);
-        let a = chained.update_sequential(&Cart::<true>, &z, &u, &mask);
-        let b = plain.update_sequential(&Cart::<false>, &z, &u, &mask);
-        assert_eq!(a.used, b.used, "step {k}: the same measurements used");
-        for j in 0..4 {
+        a.predict(a_model, &u);
+        b.predict(b_model, &u);
+        let ra = a.update_sequential(a_model, &z, &u, &mask);
+        let rb = b.update_sequential(b_model, &order.map(|j| z[j]), &u, &order.map(|j| mask[j]));
+        for (kb, &ka) in order.iter().enumerate() {
+            assert_eq!(ra.used[ka], rb.used[kb], "step {k}: measurement {ka} used");
+            let scale = rb.nis[kb].abs().max(1.0);
             assert!(
-                (a.nis[j] - b.nis[j]).abs() <= 1e-9 * b.nis[j].abs().max(1.0),
-                "step {k}: nis {j}"
+                (ra.nis[ka] - rb.nis[kb]).abs() <= 1e-9 * scale,
+                "step {k}: nis {ka}"
             );
         }
-        let (xa, xb) = (chained.state(), plain.state());
+        let (xa, xb) = (a.state(), b.state());
         assert!(
             (xa[0] - xb[0]).abs() < 1e-10 && (xa[1] - xb[1]).abs() < 1e-9,
             "step {k}: {xa:?} vs {xb:?}"
         );
-        let (pa, pb) = (chained.covariance(), plain.covariance());
+        let (pa, pb) = (a.covariance(), b.covariance());
         assert!(
             (pa - pb).abs().max() <= 1e-12 * pb.abs().max(),
             "step {k}: P"
         );
-        used += a.used.iter().filter(|&&u| u).count();
-        gated += a.used.iter().zip(&mask).filter(|(&u, &m)| m && !u).count();
+        used += ra.used.iter().filter(|&&u| u).count();
+        gated += ra.used.iter().zip(&mask).filter(|(&u, &m)| m && !u).count();
     }
-    assert_eq!(chained.stats(), plain.stats());
+    let (sa, sb) = (a.stats(), b.stats());
+    assert_eq!(order.map(|j| sa.used[j]), sb.used);
+    assert_eq!(order.map(|j| sa.gated[j]), sb.gated);
+    assert_eq!(order.map(|j| sa.non_finite[j]), sb.non_finite);
     // The run exercised both paths.
     assert!(used > 10_000 && gated > 500, "used {used}, refused {gated}");
+}
+
+/// A chain of adjacent shared rows is the one-by-one sequential update.
+#[test]
+fn a_chain_of_shared_rows_is_the_sequential_update() {
+    same_filter(&CHAINED, &PLAIN, [0, 1, 2, 3]);
+}
+
+/// A chain that skips a measurement takes its members at the first one's turn: the
+/// one-by-one sequential update in that order (0, 2, 3, then 1 of `Shuffled`), which
+/// is `Cart`'s index order.
+#[test]
+fn a_chain_across_other_measurements_is_the_sequential_update_in_chain_order() {
+    same_filter(&PLAIN, &Shuffled::<true>, ORDER);
+    // Unchained, the shuffled filter takes 1 before 2 and 3: other gate decisions.
+    let shuffled = Shuffled::<false>;
+    let mut e = Ekf::<f64, 2, 4>::diagonal([0.0, 0.0], [1.0, 1.0], [1e-6, 1e-4], [0.01; 4]);
+    e.predict(&shuffled, &[0.0]);
+    let r = e.update_sequential(&shuffled, &[0.0, 1.0, 0.0, 0.0], &[0.0], &[true; 4]);
+    let mut c = Ekf::<f64, 2, 4>::diagonal([0.0, 0.0], [1.0, 1.0], [1e-6, 1e-4], [0.01; 4]);
+    c.predict(&Shuffled::<true>, &[0.0]);
+    let rc = c.update_sequential(&Shuffled::<true>, &[0.0, 1.0, 0.0, 0.0], &[0.0], &[true; 4]);
+    assert!(
+        (r.nis[1] - rc.nis[1]).abs() > 1e-3,
+        "the order shows in measurement 1's NIS"
+    );
+}
+
+/// A model whose chains are inconsistent (backwards, cyclic, out of range) still has
+/// every measurement taken exactly once and nothing panics.
+#[test]
+fn malformed_chains_take_every_measurement_once() {
+    // Backwards, cyclic and out of range.
+    let loopy = Cart(|j| {
+        [Some(1), Some(0), Some(99), Some(1)]
+            .get(j)
+            .copied()
+            .flatten()
+    });
+    let mut e = Ekf::<f64, 2, 4>::diagonal([0.0, 0.0], [1.0, 1.0], [1e-6, 1e-4], [0.01; 4]);
+    for _ in 0..10 {
+        e.predict(&loopy, &[0.0]);
+        e.update_sequential(&loopy, &[0.1, 0.6, -0.1, 0.0], &[0.0], &[true; 4]);
+    }
+    assert_eq!(e.stats().used, [10; 4]);
 }

@@ -71,13 +71,13 @@ use crate::text::{one_line, sha256_hex, to_identifier as ident};
 pub const GENERATOR_VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// One input argument of an emitted function: a fixed-size array of symbols
-/// (`q: &[T; N]`), a row-major matrix of them (`p: &[[T; C]; R]`, [`Input::matrix`]), or
-/// one symbol passed by value (`beta_b: T`, [`Input::scalar`]).
+/// (`q: &[T; N]`), an array of such arrays (`p: &[[T; C]; R]`, [`Input::matrix`]), or one
+/// symbol passed by value (`beta_b: T`, [`Input::scalar`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Input {
     /// Argument name, e.g. `q`.
     pub name: String,
-    /// The symbol at each position of the array (row-major for a matrix).
+    /// The symbol at each position of the array (`[i][j]` at `i · C + j` for a matrix).
     pub symbols: Vec<Id>,
     /// Passed by value: one symbol, the argument named after it.
     pub scalar: bool,

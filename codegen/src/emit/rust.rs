@@ -529,7 +529,7 @@ fn doc_lines(graph: &Graph, f: &Function) -> Vec<String> {
             doc.push(format!(" - `{}`: a scalar", input.name));
         } else if let Some(c) = input.columns {
             doc.push(format!(
-                " - `{}`: {}×{c} matrix, row-major: {}",
+                " - `{}`: {}×{c} array of arrays (`[i][j]`): {}",
                 input.name,
                 input.symbols.len() / c,
                 symbols.join(", ")

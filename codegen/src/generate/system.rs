@@ -175,26 +175,25 @@ fn build(g: &mut Graph, f: &Formula, env: &BTreeMap<String, Id>) -> Result<Id, G
     })
 }
 
-/// A prefix for fresh symbols `{prefix}_…` that no symbol of `g` starts with: `base`,
-/// lengthened by `_` until unused.
+/// A name for a kernel argument and its fresh symbols `{name}_…`: `base`, lengthened by
+/// `_` until no symbol of `g` is the name or starts with `{name}_`.
 fn fresh_prefix(g: &Graph, base: &str) -> String {
     let mut prefix = base.to_string();
     while g
         .symbols()
-        .any(|(_, s)| s.name.starts_with(&format!("{prefix}_")))
+        .any(|(_, s)| s.name == prefix || s.name.starts_with(&format!("{prefix}_")))
     {
         prefix.push('_');
     }
     prefix
 }
 
-/// A square matrix input of fresh symbols `{prefix}_{c}_{r}` (all `n²`, so that the
+/// A square matrix argument `prefix` of fresh symbols `{prefix}_{c}_{r}` (all `n²`, so that the
 /// argument is a plain `[[T; n]; n]`) holding a symmetric matrix column by column, as
 /// nalgebra stores it (`[c][r]` is row r, column c), and the matrix read from its lower
 /// triangle (`r ≥ c`).
 fn symmetric_input(
     g: &mut Graph,
-    name: &str,
     prefix: &str,
     n: usize,
 ) -> Result<(Input, Vec<Vec<Id>>), GenerateError> {
@@ -211,23 +210,18 @@ fn symmetric_input(
     let lower = (0..n)
         .map(|a| (0..n).map(|b| rows[a.min(b)][a.max(b)]).collect())
         .collect();
-    Ok((Input::matrix(name, &rows), lower))
+    Ok((Input::matrix(prefix, &rows), lower))
 }
 
-/// A vector input of fresh symbols `{prefix}_{a}`.
-fn vector_input(
-    g: &mut Graph,
-    name: &str,
-    prefix: &str,
-    n: usize,
-) -> Result<(Input, Vec<Id>), GenerateError> {
+/// A vector argument `prefix` of fresh symbols `{prefix}_{a}`.
+fn vector_input(g: &mut Graph, prefix: &str, n: usize) -> Result<(Input, Vec<Id>), GenerateError> {
     let v = (0..n)
         .map(|a| {
             g.symbol(&format!("{prefix}_{a}"), SymbolKind::Input)
                 .map_err(symbolic)
         })
         .collect::<Result<Vec<_>, _>>()?;
-    Ok((Input::array(name, v.clone()), v))
+    Ok((Input::array(prefix, v.clone()), v))
 }
 
 /// One kernel function: name, doc, inputs after `x`, `u` (and `p`) when it takes them,
@@ -253,9 +247,9 @@ fn covariance_kernels(
     // `F P Fᵀ + Q` as `G = F P`, then the lower triangle of `G Fᵀ`: zeros of F drop out
     // of every sum, ones leave their factor alone.
     let prefix = fresh_prefix(g, "cov");
-    let (cov_in, p) = symmetric_input(g, "cov", &prefix, n)?;
+    let (cov_in, p) = symmetric_input(g, &prefix, n)?;
     let prefix = fresh_prefix(g, "noise");
-    let (noise_in, q) = symmetric_input(g, "noise", &prefix, n)?;
+    let (noise_in, q) = symmetric_input(g, &prefix, n)?;
     let fp: Vec<Vec<Id>> = (0..n)
         .map(|a| {
             (0..n)
@@ -276,11 +270,11 @@ fn covariance_kernels(
     }
     // The measurement update's step along P h: P − a (P h)(P h)ᵀ, dx + b P h.
     let prefix = fresh_prefix(g, "ph");
-    let (ph_in, ph) = vector_input(g, "ph", &prefix, n)?;
+    let (ph_in, ph) = vector_input(g, &prefix, n)?;
     let prefix = fresh_prefix(g, "scalars");
-    let (scalars_in, scalars) = vector_input(g, "scalars", &prefix, 2)?;
+    let (scalars_in, scalars) = vector_input(g, &prefix, 2)?;
     let prefix = fresh_prefix(g, "dx");
-    let (dx_in, dx) = vector_input(g, "dx", &prefix, n)?;
+    let (dx_in, dx) = vector_input(g, &prefix, n)?;
     let k: Vec<Id> = ph.iter().map(|&v| g.mul(v, scalars[0])).collect();
     let step: Vec<Id> = ph.iter().map(|&v| g.mul(v, scalars[1])).collect();
     let mut updated = Vec::with_capacity(n * (n + 1) / 2 + n);
@@ -296,7 +290,7 @@ fn covariance_kernels(
     // Per measurement j: P hⱼ, hⱼ P hⱼ and hⱼ dx over the row's structural non-zeros,
     // its constant entries folded.
     let prefix = fresh_prefix(g, "hrow");
-    let (hrow_in, hrow) = vector_input(g, "hrow", &prefix, n)?;
+    let (hrow_in, hrow) = vector_input(g, &prefix, n)?;
     let mut columns = Vec::with_capacity(hx.len());
     for (j, row) in hx.iter().enumerate() {
         if hx[..j].contains(row) {
@@ -620,14 +614,6 @@ fn items(
     // The diagonal's places in a lower triangle stored row by row.
     let diagonal = (0..n).map(|a| Literal::usize_unsuffixed(a * (a + 3) / 2));
     // Rows of H that are one expression (the same node of the hash-consed graph).
-    let first_arms = (0..m).filter_map(|j| {
-        let first = (0..j).find(|&i| hx[i] == hx[j])?;
-        let (j, first) = (
-            Literal::usize_unsuffixed(j),
-            Literal::usize_unsuffixed(first),
-        );
-        Some(quote! { #j => #first, })
-    });
     let next_arms = (0..m).filter_map(|j| {
         let next = (j + 1..m).find(|&i| hx[i] == hx[j])?;
         let (j, next) = (
@@ -781,12 +767,6 @@ fn items(
                 };
                 *ph = core::array::from_fn(|a| c[a]);
                 (c[#n_lit], c[#n1_lit])
-            }
-            fn first_with_row(&self, j: usize) -> usize {
-                match j {
-                    #(#first_arms)*
-                    _ => j,
-                }
             }
             fn next_with_row(&self, j: usize) -> Option<usize> {
                 match j {

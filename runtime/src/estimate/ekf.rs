@@ -10,7 +10,7 @@
 //!   measurement, `k = P h / s`, `P ← P − k (P h)ᵀ` (`O(N²)`). The gain comes from
 //!   `P h` and `s` in the same step, so the Joseph form's insensitivity to an error in
 //!   the gain buys nothing here, and its expanded scalar form cancels exactly where
-//!   this one does; positive definiteness is instead checked before every use (below).
+//!   this one does; positive definiteness is instead checked once a cycle (below).
 //!   Measurements whose rows of `H` are the same expression share one covariance step
 //!   ([`Ekf::update_sequential`]);
 //! - the covariance is kept as its lower triangle, which every step reads and writes
@@ -21,12 +21,14 @@
 //!   innovation passes the gate (`ν² / S_jj` per measurement in the sequential update,
 //!   `νᵀ S⁻¹ ν` over the set in the batch update); every rejection is counted in
 //!   [`EkfStats`] and leaves the state untouched;
-//! - before a measurement update computes a gain, `P` is checked for positive
+//! - before a measurement update computes its first gain, `P` is checked for positive
 //!   definiteness (the pivots of an `L D Lᵀ` factorisation) if it changed since the
 //!   last check, and reset to the initial covariance if it is not (the event counted):
-//!   one factorisation per cycle. A time update only propagates `P` (its variances
-//!   finite, checked); an updated `P` that is not finite is reset at once. A
-//!   non-finite prediction leaves state and covariance as they were.
+//!   one factorisation per cycle; within the update, a scalar step whose variance is not
+//!   positive is refused. A time update only propagates `P` and refuses a prediction
+//!   whose state or variances are not finite (state and covariance stay as they were);
+//!   a non-finite entry off the diagonal fails the next check. An updated `P` that is
+//!   not finite is reset at once.
 //!
 //! `N` states, `M` measurements, `U` inputs.
 
@@ -41,8 +43,10 @@ use crate::Real;
 /// (`F`'s and `H`'s structural zeros and constant entries folded) and by the rows of `H`
 /// they know to be the same expression, which is what makes the filter cheap enough for
 /// a 2 kHz firmware loop. An implementation must give the defaults' results up to
-/// rounding. Every kernel reads a covariance from its lower triangle only (the filter's
-/// storage; the upper triangle is not kept) and writes only that.
+/// rounding, and chain only rows that are equal for every `x` and `u` (the sequential
+/// update then takes them in chain order, [`Ekf::update_sequential`]). Every kernel
+/// reads a covariance from its lower triangle only (the filter's storage; the upper
+/// triangle is not kept up to date).
 pub trait EkfModel<const N: usize, const M: usize, const U: usize> {
     /// The scalar type.
     type Real: Scalar;
@@ -123,15 +127,9 @@ pub trait EkfModel<const N: usize, const M: usize, const U: usize> {
         lower_finite(p) && Ldlt::new(p).is_some()
     }
 
-    /// The first measurement whose row of `H` is the same expression as row `j`'s (so
-    /// equal for every `x` and `u`): `j` unless an earlier one is.
-    fn first_with_row(&self, j: usize) -> usize {
-        j
-    }
-
     /// The next measurement after `j` whose row of `H` is the same expression as row
-    /// `j`'s, if any. With [`first_with_row`](Self::first_with_row) it must describe
-    /// chains: every measurement is its chain's first or reached from it.
+    /// `j`'s (so equal for every `x` and `u`), if any: the chains of measurements the
+    /// sequential update takes in one covariance step.
     fn next_with_row(&self, j: usize) -> Option<usize> {
         let _ = j;
         None
@@ -151,7 +149,8 @@ pub struct EkfStats<const M: usize> {
     /// Time updates applied. Every counter saturates at `u32::MAX` (24 days at 2 kHz)
     /// rather than wrap.
     pub predictions: u32,
-    /// Time updates refused (a non-finite `f`, `F` or result).
+    /// Time updates refused (a non-finite `f`, or a non-finite predicted variance, which
+    /// a non-finite `F` gives).
     pub failed_predictions: u32,
     /// Measurements used, per measurement.
     pub used: [u32; M],
@@ -336,8 +335,9 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         !healthy
     }
 
-    /// The time update with input `u`. Returns `false` (and changes nothing) when `f`,
-    /// `F` or the predicted covariance is not finite.
+    /// The time update with input `u`. Returns `false` (and changes nothing) when `f` or
+    /// a predicted variance is not finite (a non-finite entry of `F` makes its row's
+    /// variance so; one off the diagonal otherwise fails the next update's check).
     ///
     /// The predicted covariance is checked for positive definiteness (and reset if it
     /// is not) by the next measurement update, before it computes a gain.
@@ -399,15 +399,18 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     /// The measurement update, one measurement at a time (each a scalar update with its
     /// own gate; `R`'s off-diagonal entries are ignored, which is exact for the diagonal
     /// `R` this form is for). `h` and `H` are evaluated once, at the prediction; a
-    /// measurement whose `h`, row of `H` or innovation variance is not finite is refused
-    /// (counted as non-finite).
+    /// measurement whose `h`, row of `H` or innovation variance is not finite, or whose
+    /// variance is not positive, is refused (counted as non-finite).
     ///
-    /// Measurements are taken in index order, except that those whose rows of `H` are
-    /// the same expression ([`EkfModel::next_with_row`]) are taken together, at the
-    /// first one's turn and in index order among themselves: each is gated on its own
-    /// sequential innovation and variance, and the accepted ones change the covariance
-    /// in one step along their common `P h`, exactly (in exact arithmetic) as one
-    /// scalar update after the other would.
+    /// Measurements are taken in index order, except that a chain of measurements whose
+    /// rows of `H` are the same expression ([`EkfModel::next_with_row`]) is taken at its
+    /// first one's turn, in index order within the chain: each is gated on its own
+    /// innovation and variance in that order, and the accepted ones change the
+    /// covariance in one step along their common `P h`, exactly (in exact arithmetic)
+    /// as one scalar update after the other in that order would. The order matters only
+    /// to the gate and to what [`UpdateReport`] says of the measurements in between: with
+    /// the same measurements accepted, any order gives the same estimate in exact
+    /// arithmetic.
     pub fn update_sequential<S, const U: usize>(
         &mut self,
         model: &S,
@@ -429,8 +432,10 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         // earlier ones is z_j − h_j(x⁻) − H_j dx, dx the state change so far.
         let mut dx = [zero; N];
         let mut changed = false;
+        // Each measurement is taken once: at its turn, or before it in an earlier chain.
+        let mut done = [false; M];
         for (first, row) in (0..M).zip(h.iter()) {
-            if model.first_with_row(first) != first {
+            if done.get(first).copied().unwrap_or(true) {
                 continue;
             }
             // The chain of measurements sharing this row h. After the accepted ones so
@@ -443,8 +448,13 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
             let (mut a, mut b, mut c) = (zero, zero, one);
             let mut next = Some(first);
             while let Some(j) = next {
-                // Forward only: a model's chain cannot loop or leave the measurements.
-                next = model.next_with_row(j).filter(|&n| n > j && n < M);
+                // A chain runs forward through measurements not yet taken, whatever the
+                // model says.
+                if j >= M || done[j] {
+                    break;
+                }
+                done[j] = true;
+                next = model.next_with_row(j).filter(|&n| n > j);
                 if !ok[j] {
                     continue;
                 }

@@ -2,8 +2,8 @@
 //! `update` per measurement set, no heap, no panic, `f32` or `f64`.
 //!
 //! - [`ekf`]: the extended Kalman filter over any [`EkfModel`] (a discrete-time system
-//!   with its Jacobians, written by hand or generated): Joseph-form covariance updates,
-//!   batch or sequential, per-measurement masks, rejection of non-finite measurements
+//!   with its Jacobians and covariance kernels, written by hand or generated): batch
+//!   updates in Joseph form or sequential scalar ones, per-measurement masks, rejection of non-finite measurements
 //!   and of innovations beyond a Mahalanobis gate (counted, never propagated), recovery
 //!   when the covariance stops being positive definite.
 
