@@ -188,10 +188,10 @@ fn fresh_prefix(g: &Graph, base: &str) -> String {
     prefix
 }
 
-/// A square matrix argument `prefix` of fresh symbols `{prefix}_{c}_{r}` (all `n²`, so that the
-/// argument is a plain `[[T; n]; n]`) holding a symmetric matrix column by column, as
-/// nalgebra stores it (`[c][r]` is row r, column c), and the matrix read from its lower
-/// triangle (`r ≥ c`).
+/// A square matrix argument `prefix` of fresh symbols `{prefix}_{c}_{r}` (all `n²`, so
+/// that the argument is a plain `[[T; n]; n]`) holding a symmetric matrix column by
+/// column, as nalgebra stores it (`[c][r]` is row r, column c), and the matrix read
+/// from its lower triangle (`r ≥ c`).
 fn symmetric_input(
     g: &mut Graph,
     prefix: &str,
