@@ -4,7 +4,8 @@
 #   ffi/c/build-arm.sh            (from anywhere; outputs in $CARGO_TARGET_DIR or target/)
 # 1. `cargo rustc --profile firmware --crate-type staticlib` of exodyn-ffi for
 #    thumbv7em-none-eabihf (fat LTO, abort on panic) with feature `panic-link-check`:
-#    libexodyn_ffi.a, whose panic handler calls an undefined function;
+#    libexodyn_ffi.a, whose panic handler calls an undefined function (with
+#    EXODYN_FFI_FEATURES=reachable-panic, a deliberate panic path too: the link must fail);
 # 2. arm-none-eabi-gcc (newlib, semihosting) compiles example.c and the start-up code and
 #    links them with --gc-sections: the link fails if any panic is reachable from a
 #    function the C program calls;
@@ -24,7 +25,7 @@ mkdir -p "$out"
 # `cargo rustc --crate-type staticlib`: with the manifest's two crate types (staticlib and
 # rlib) cargo would not run the profile's fat LTO.
 cargo rustc --profile firmware --locked --target thumbv7em-none-eabihf -p exodyn-ffi --lib \
-    --crate-type staticlib --features panic-link-check
+    --crate-type staticlib --features "panic-link-check ${EXODYN_FFI_FEATURES:-}"
 lib="$target_dir/thumbv7em-none-eabihf/firmware/libexodyn_ffi.a"
 # No heap in the library: no allocator symbol, defined or referenced (the C program's
 # newlib has a malloc of its own, which nothing of exodyn calls).

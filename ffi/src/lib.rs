@@ -51,7 +51,8 @@
 //! undefined instruction on Arm, so the firmware's fault handler runs. With feature
 //! `panic-link-check` the handler calls a function that does not exist, and
 //! `c/build-arm.sh` links the C program with it: the link succeeds only if no panic is
-//! reachable from the C ABI.
+//! reachable from the C ABI (feature `reachable-panic` plants one, and CI checks that
+//! the link then fails).
 //!
 //! The crate is for C callers: a static library needs a panic handler, so on bare-metal
 //! targets this one defines it, and a Rust image, which has its own, uses
@@ -111,6 +112,13 @@ use ExodynStatus::*;
 /// NUL-terminated string.
 #[no_mangle]
 pub extern "C" fn exodyn_version() -> *const core::ffi::c_char {
+    #[cfg(feature = "reachable-panic")]
+    {
+        static mut INDEX: usize = 7;
+        // SAFETY: a read of a plain static, volatile so that the index stays unknown.
+        let i = unsafe { core::ptr::read_volatile(core::ptr::addr_of!(INDEX)) };
+        core::hint::black_box([1u8; 4][i]);
+    }
     const VERSION: &[u8] = concat!(env!("CARGO_PKG_VERSION"), "\0").as_bytes();
     VERSION.as_ptr().cast()
 }
