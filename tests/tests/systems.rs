@@ -430,3 +430,56 @@ fn formulas_read_a_link_models_kinematics() {
         close(h[5], fd, 1e-4);
     }
 }
+
+/// States, inputs and parameters may be named like the generated functions' arguments
+/// (`x`, `u`, `p`) or the filter kernels' (`cov`, `ph`, `dx`, …): the arguments give way.
+#[test]
+fn names_like_the_generated_arguments_are_fine() {
+    let text = std::fs::read_to_string("fixtures/systems/pendulum.yaml")
+        .unwrap()
+        .replace("theta", "x")
+        .replace("omega", "cov")
+        .replace("torque", "u")
+        .replace("bob_x", "dx")
+        .replace("{ g: 9.81", "{ p: 1.0, ph: 2.0, g: 9.81")
+        .replace("c * cov", "c * cov * p / ph * 2.0")
+        + "runtime_parameters: [p, ph]\n";
+    let system = parse_system("pendulum_renamed.yaml", &text).unwrap_or_else(|d| panic!("{d}"));
+    let g = generate_system(&system, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        g.code
+            .contains("pub fn f<T: exodyn_runtime::Real>(x_: &[T; 2], u_: &[T; 1], p_: &[T; 2])"),
+        "{}",
+        &g.code[..2000]
+    );
+    assert!(g.code.contains("cov_: &[[T; 2]; 2]"));
+    // The same numbers as the pendulum under its own names.
+    let f = eval(
+        &g,
+        "f",
+        &[
+            ("x", 0.7),
+            ("cov", -1.2),
+            ("u", 0.4),
+            ("p", 1.0),
+            ("ph", 2.0),
+        ],
+    );
+    let original = std::fs::read_to_string("fixtures/systems/pendulum.yaml").unwrap();
+    let plain = generate_system(
+        &parse_system("pendulum.yaml", &original).unwrap(),
+        &Default::default(),
+    )
+    .unwrap();
+    let want = eval(
+        &plain,
+        "f",
+        &[("theta", 0.7), ("omega", -1.2), ("torque", 0.4)],
+    );
+    for (a, b) in f.iter().zip(&want) {
+        assert!(
+            (a - b).abs() <= 1e-14 * b.abs().max(1.0),
+            "{f:?} vs {want:?}"
+        );
+    }
+}

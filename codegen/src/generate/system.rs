@@ -539,10 +539,22 @@ pub fn generate_system(
         })
     })?;
     file.item(items(s, &runtime, &runtime_path, &how, &hx));
+    // The argument names `x`, `u`, `p`, unless a state, input or parameter has one.
+    let arg_name = |base: &str| {
+        let mut name = base.to_string();
+        while g.symbols().any(|(_, sym)| sym.name == name) {
+            name.push('_');
+        }
+        name
+    };
+    let (arg_x, arg_u, arg_p) = (arg_name("x"), arg_name("u"), arg_name("p"));
     for (name, doc, outputs) in &functions {
-        let mut inputs = vec![Input::array("x", x.clone()), Input::array("u", u.clone())];
+        let mut inputs = vec![
+            Input::array(&arg_x, x.clone()),
+            Input::array(&arg_u, u.clone()),
+        ];
         if !p.is_empty() {
-            inputs.push(Input::array("p", p.clone()));
+            inputs.push(Input::array(&arg_p, p.clone()));
         }
         file.function(Function {
             name: name.clone(),
@@ -554,10 +566,10 @@ pub fn generate_system(
     for k in kernels {
         let mut inputs = Vec::new();
         if k.takes_state {
-            inputs.push(Input::array("x", x.clone()));
-            inputs.push(Input::array("u", u.clone()));
+            inputs.push(Input::array(&arg_x, x.clone()));
+            inputs.push(Input::array(&arg_u, u.clone()));
             if !p.is_empty() {
-                inputs.push(Input::array("p", p.clone()));
+                inputs.push(Input::array(&arg_p, p.clone()));
             }
         }
         inputs.extend(k.inputs);
