@@ -175,17 +175,25 @@ fn build(g: &mut Graph, f: &Formula, env: &BTreeMap<String, Id>) -> Result<Id, G
     })
 }
 
-/// A name for a kernel argument and its fresh symbols `{name}_…`: `base`, lengthened by
-/// `_` until no symbol of `g` is the name or starts with `{name}_`.
-fn fresh_prefix(g: &Graph, base: &str) -> String {
-    let mut prefix = base.to_string();
+/// An argument name no symbol of `g` has: `base`, lengthened by `_` until unused (and,
+/// for the prefix of fresh symbols `{name}_…`, until no symbol starts with `{name}_`).
+fn fresh_name(g: &Graph, base: &str, as_prefix: bool) -> String {
+    let mut name = base.to_string();
     while g
         .symbols()
-        .any(|(_, s)| s.name == prefix || s.name.starts_with(&format!("{prefix}_")))
+        .any(|(_, s)| s.name == name || (as_prefix && s.name.starts_with(&format!("{name}_"))))
     {
-        prefix.push('_');
+        name.push('_');
     }
-    prefix
+    name
+}
+
+/// For each measurement, the first one whose row of `H` is the same node list (one
+/// expression, by hash-consing).
+fn first_with_row(hx: &[Vec<Id>]) -> Vec<usize> {
+    (0..hx.len())
+        .map(|j| (0..j).find(|&i| hx[i] == hx[j]).unwrap_or(j))
+        .collect()
 }
 
 /// A square matrix argument `prefix` of fresh symbols `{prefix}_{c}_{r}` (all `n²`, so
@@ -242,13 +250,14 @@ fn covariance_kernels(
     g: &mut Graph,
     fx: &[Vec<Id>],
     hx: &[Vec<Id>],
+    first: &[usize],
     n: usize,
 ) -> Result<Vec<Kernel>, GenerateError> {
     // `F P Fᵀ + Q` as `G = F P`, then the lower triangle of `G Fᵀ`: zeros of F drop out
     // of every sum, ones leave their factor alone.
-    let prefix = fresh_prefix(g, "cov");
+    let prefix = fresh_name(g, "cov", true);
     let (cov_in, p) = symmetric_input(g, &prefix, n)?;
-    let prefix = fresh_prefix(g, "noise");
+    let prefix = fresh_name(g, "noise", true);
     let (noise_in, q) = symmetric_input(g, &prefix, n)?;
     let fp: Vec<Vec<Id>> = (0..n)
         .map(|a| {
@@ -269,11 +278,11 @@ fn covariance_kernels(
         }
     }
     // The measurement update's step along P h: P − a (P h)(P h)ᵀ, dx + b P h.
-    let prefix = fresh_prefix(g, "ph");
+    let prefix = fresh_name(g, "ph", true);
     let (ph_in, ph) = vector_input(g, &prefix, n)?;
-    let prefix = fresh_prefix(g, "scalars");
+    let prefix = fresh_name(g, "scalars", true);
     let (scalars_in, scalars) = vector_input(g, &prefix, 2)?;
-    let prefix = fresh_prefix(g, "dx");
+    let prefix = fresh_name(g, "dx", true);
     let (dx_in, dx) = vector_input(g, &prefix, n)?;
     let k: Vec<Id> = ph.iter().map(|&v| g.mul(v, scalars[0])).collect();
     let step: Vec<Id> = ph.iter().map(|&v| g.mul(v, scalars[1])).collect();
@@ -289,11 +298,11 @@ fn covariance_kernels(
     }
     // Per measurement j: P hⱼ, hⱼ P hⱼ and hⱼ dx over the row's structural non-zeros,
     // its constant entries folded.
-    let prefix = fresh_prefix(g, "hrow");
+    let prefix = fresh_name(g, "hrow", true);
     let (hrow_in, hrow) = vector_input(g, &prefix, n)?;
     let mut columns = Vec::with_capacity(hx.len());
     for (j, row) in hx.iter().enumerate() {
-        if hx[..j].contains(row) {
+        if first[j] != j {
             // A row met before: the filter takes this measurement with that one.
             continue;
         }
@@ -503,7 +512,8 @@ pub fn generate_system(
             vec![Quantity::matrix("h_x", &hx).map_err(symbolic)?],
         ),
     ];
-    let kernels = covariance_kernels(&mut g, &fx, &hx, x.len())?;
+    let first = first_with_row(&hx);
+    let kernels = covariance_kernels(&mut g, &fx, &hx, &first, x.len())?;
     if s.input_jacobian {
         let fu = g.jacobian(&f, &u).map_err(symbolic)?;
         functions.push((
@@ -538,16 +548,13 @@ pub fn generate_system(
             reason: e.to_string(),
         })
     })?;
-    file.item(items(s, &runtime, &runtime_path, &how, &hx));
+    file.item(items(s, &runtime, &runtime_path, &how, &first));
     // The argument names `x`, `u`, `p`, unless a state, input or parameter has one.
-    let arg_name = |base: &str| {
-        let mut name = base.to_string();
-        while g.symbols().any(|(_, sym)| sym.name == name) {
-            name.push('_');
-        }
-        name
-    };
-    let (arg_x, arg_u, arg_p) = (arg_name("x"), arg_name("u"), arg_name("p"));
+    let (arg_x, arg_u, arg_p) = (
+        fresh_name(&g, "x", false),
+        fresh_name(&g, "u", false),
+        fresh_name(&g, "p", false),
+    );
     for (name, doc, outputs) in &functions {
         let mut inputs = vec![
             Input::array(&arg_x, x.clone()),
@@ -598,7 +605,7 @@ fn items(
     runtime: &[String],
     rt: &syn::Path,
     how: &str,
-    hx: &[Vec<Id>],
+    first: &[usize],
 ) -> proc_macro2::TokenStream {
     let (n, m, u) = (s.states.len(), s.measurements.len(), s.inputs.len());
     let (n_lit, m_lit, u_lit) = (
@@ -627,7 +634,7 @@ fn items(
     let diagonal = (0..n).map(|a| Literal::usize_unsuffixed(a * (a + 3) / 2));
     // Rows of H that are one expression (the same node of the hash-consed graph).
     let next_arms = (0..m).filter_map(|j| {
-        let next = (j + 1..m).find(|&i| hx[i] == hx[j])?;
+        let next = (j + 1..m).find(|&i| first[i] == first[j])?;
         let (j, next) = (
             Literal::usize_unsuffixed(j),
             Literal::usize_unsuffixed(next),
@@ -636,8 +643,7 @@ fn items(
     });
     // Each measurement's column kernel: its row's first measurement's.
     let column_arms = (0..m).map(|j| {
-        let first = (0..j).find(|&i| hx[i] == hx[j]).unwrap_or(j);
-        let f = format_ident!("measurement_column_{}", first);
+        let f = format_ident!("measurement_column_{}", first[j]);
         let j = Literal::usize_unsuffixed(j);
         quote! { #j => #f(&p.data.0, h, dx), }
     });

@@ -8,7 +8,7 @@ use super::{
 };
 
 /// The causes, in the order of [`Supervisor`]'s clean-tick counters.
-const CAUSES: [FaultCode; 8] = [
+pub(super) const CAUSES: [FaultCode; 8] = [
     FaultCode::NON_FINITE_SENSOR,
     FaultCode::OUT_OF_RANGE,
     FaultCode::CONTACT_DROPOUT,

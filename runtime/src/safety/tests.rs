@@ -576,18 +576,9 @@ fn the_supervisor_is_generic_over_the_scalar() {
 
 #[test]
 fn fault_codes_are_distinct_bits() {
-    let all = [
-        FaultCode::NON_FINITE_SENSOR,
-        FaultCode::OUT_OF_RANGE,
-        FaultCode::CONTACT_DROPOUT,
-        FaultCode::STALE_TIMESTAMP,
-        FaultCode::MISSED_TICK,
-        FaultCode::OPPOSITION,
-        FaultCode::NON_FINITE_COMMAND,
-        FaultCode::SENSOR_INVALID,
-    ];
+    // The supervisor's list of causes: distinct bits that make up all of them.
     let mut seen = FaultCode::NONE;
-    for c in all {
+    for c in super::supervisor::CAUSES {
         assert_eq!(c.bits().count_ones(), 1);
         assert!(!seen.contains(c) && !c.is_empty());
         seen |= c;
