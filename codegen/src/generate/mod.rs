@@ -131,6 +131,48 @@ impl From<EmitError> for GenerateError {
     }
 }
 
+/// The functions of `derivation` (of `model`) as the emitter takes them: the argument
+/// arrays of each (`q`, `qd`, `qdd`, `tau`, `beta_b`, then the symbolic parameters `p`)
+/// and its outputs. The emitter writes them as Rust; `exodyn-jit` compiles the same
+/// functions at run time.
+pub fn functions(model: &Model, derivation: &Derivation) -> Vec<Function> {
+    let n = model.dof();
+    let inputs = |args: &[Argument]| -> Vec<Input> {
+        let mut inputs: Vec<Input> = args
+            .iter()
+            .filter_map(|a| {
+                let (name, symbols) = match a {
+                    Argument::Q => ("q", &derivation.q),
+                    Argument::Qd => ("qd", &derivation.qd),
+                    Argument::Qdd => ("qdd", &derivation.qdd),
+                    Argument::Tau => ("tau", &derivation.tau),
+                    Argument::Immersion => {
+                        return derivation.immersion.map(|b| Input::scalar("beta_b", b));
+                    }
+                };
+                Some(Input::array(name, symbols.clone()))
+            })
+            .collect();
+        if !derivation.params.is_empty() {
+            inputs.push(Input::array("p", derivation.params.clone()));
+        }
+        inputs
+    };
+    derivation
+        .functions
+        .iter()
+        .map(|f| Function {
+            name: f.name.clone(),
+            doc: format!(
+                "{}\n\nModel `{}` ({n} degrees of freedom), from `{}`.",
+                f.doc, model.name, model.source
+            ),
+            inputs: inputs(&f.arguments),
+            outputs: f.outputs.clone(),
+        })
+        .collect()
+}
+
 /// Derives and emits every quantity of `model`.
 ///
 /// # Errors
@@ -168,39 +210,8 @@ pub fn generate(model: &Model, options: &Options) -> Result<Generated, GenerateE
         let design = crate::control::design(model, spec).map_err(GenerateError::Control)?;
         file.item(lqr::lqr_module(&model.name, &design));
     }
-    let n = model.dof();
-    let inputs = |args: &[Argument]| -> Vec<Input> {
-        let mut inputs: Vec<Input> = args
-            .iter()
-            .filter_map(|a| {
-                let (name, symbols) = match a {
-                    Argument::Q => ("q", &derivation.q),
-                    Argument::Qd => ("qd", &derivation.qd),
-                    Argument::Qdd => ("qdd", &derivation.qdd),
-                    Argument::Tau => ("tau", &derivation.tau),
-                    Argument::Immersion => {
-                        return derivation.immersion.map(|b| Input::scalar("beta_b", b));
-                    }
-                };
-                Some(Input::array(name, symbols.clone()))
-            })
-            .collect();
-        if !derivation.params.is_empty() {
-            inputs.push(Input::array("p", derivation.params.clone()));
-        }
-        inputs
-    };
-    for f in &derivation.functions {
-        let doc = format!(
-            "{}\n\nModel `{}` ({n} degrees of freedom), from `{}`.",
-            f.doc, model.name, model.source
-        );
-        file.function(Function {
-            name: f.name.clone(),
-            doc,
-            inputs: inputs(&f.arguments),
-            outputs: f.outputs.clone(),
-        });
+    for f in functions(model, &derivation) {
+        file.function(f);
     }
     let mut code = file.render(&derivation.graph)?;
     for spec in model.hydro.iter().flat_map(|h| &h.sub_models) {
