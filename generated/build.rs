@@ -10,6 +10,13 @@ fn main() {
         .descriptions_in("../descriptions/models")
         .descriptions_in("../descriptions/reference")
         .systems_in("../descriptions/systems")
+        // The simulator's SC9 plant, compiled: the twin its run-time plant is checked
+        // against (tests/tests/runtime_plants.rs) and benchmarked beside.
+        .balance_plant(
+            "../descriptions/models/cass5.yaml",
+            "cass5_balance_plant",
+            &[],
+        )
         .source_root("..")
         .generate();
     if let Err(e) = result {

@@ -43,6 +43,7 @@ mod code;
 mod libcalls;
 mod lower;
 pub mod plant;
+pub mod system;
 
 use std::fmt;
 

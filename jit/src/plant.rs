@@ -253,6 +253,20 @@ impl JitModel {
         &self.defaults
     }
 
+    /// The world pose `[R | p]` of `frame` at `q` (any length: checked), with the
+    /// description's parameter values; `None` without such a frame or for a `q` of
+    /// another length.
+    pub fn frame_pose(&self, frame: &str, q: &[f64]) -> Option<Pose<f64>> {
+        let f = self.function(&FunctionId::Pose(frame.to_string()))?;
+        let mut pose = [[0.0; 4]; 3];
+        let result = if self.defaults.is_empty() {
+            f.call(&[q], &mut [pose.as_flattened_mut()])
+        } else {
+            f.call(&[q, &self.defaults], &mut [pose.as_flattened_mut()])
+        };
+        result.ok().map(|()| pose)
+    }
+
     /// Fails naming the first of `ids` the derivation lacks.
     ///
     /// # Errors

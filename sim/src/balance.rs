@@ -21,7 +21,6 @@ pub trait BalancePlant<const N: usize>:
     + LqrDesign<N>
     + Parameters
     + Clone
-    + Default
     + Send
     + Sync
 {
@@ -34,7 +33,6 @@ impl<P, const N: usize> BalancePlant<N> for P where
         + LqrDesign<N>
         + Parameters
         + Clone
-        + Default
         + Send
         + Sync
 {
@@ -213,15 +211,17 @@ fn push_force<P: BalancePlant<N>, const N: usize>(
     f
 }
 
-/// Runs one balance experiment on plant `P`.
+/// Runs one balance experiment on `nominal`, the plant with the description's values
+/// (the run scales a copy of it by `spec.plant`).
 pub fn run<P: BalancePlant<N>, const N: usize>(
+    nominal: &P,
     scenario: &Scenario,
     balance: &Balance,
     spec: &RunSpec,
     support: Support,
 ) -> Run {
-    let nominal = P::default();
-    let mut plant = P::default();
+    let nominal = nominal.clone();
+    let mut plant = nominal.clone();
     scale_plant(&mut plant, spec.plant);
     let gains = BalanceGains::<f64, N>::from_lqr(&nominal.lqr_split_stiffness(), &nominal.lqr_kd());
     let mut controller = BalanceController::new(nominal.clone(), gains);

@@ -3,43 +3,42 @@
 //!
 //! A scenario (`descriptions/scenarios/*.yaml`, read by
 //! [`exodyn_codegen::description::load_scenario`]) names a model, a patient, a
-//! controller, disturbances and sweeps. The plant is compiled generated code (`plants`,
-//! written by this crate's build script: every (model, patient) pair of the shipped
-//! scenarios, with its inertial values as runtime parameters so that runs can vary
-//! them), integrated by RK4; the controller is the runtime's, sampled and held at the
-//! control rate. Runs are independent and run in parallel (rayon). Outputs: one CSV per
+//! controller, disturbances and sweeps. The plant is the scenario's model for its
+//! patient, derived when the scenario is loaded and compiled to native code in this
+//! process ([`plant`], `exodyn-jit`: the generator's own functions, so it computes what
+//! the generated Rust computes), integrated by RK4; the controller is the runtime's,
+//! sampled and held at the control rate. Runs are independent and run in parallel (rayon). Outputs: one CSV per
 //! run, `summary.json`, `summary.md` and SVG figures, written all or nothing.
 //!
-//! **Invariant:** the plant is never the interpreter: it is the generated code a firmware
-//! would run, in `f64`.
+//! **Invariant:** the plant is never the interpreter: it is native code of the functions
+//! the generator emits for a firmware, in `f64` (bit for bit the generated Rust's
+//! results: `tests/tests/runtime_plants.rs`).
 
 pub mod aquatic;
 pub mod balance;
 pub mod figures;
+pub mod plant;
 pub mod report;
 pub mod standing;
 pub mod sweep;
 
-/// The compiled plants of the shipped scenarios.
-pub mod plants {
-    include!(concat!(env!("OUT_DIR"), "/plants.rs"));
-}
-
 use std::path::{Path, PathBuf};
 
 use exodyn_codegen::description::{self, Diagnostics, LoadedScenario, ScenarioKind};
+use exodyn_codegen::mechanics::FunctionId;
 use exodyn_codegen::text::one_line;
+use exodyn_jit::system::JitSystem;
+use exodyn_runtime::aquatic::Leg;
 
-use balance::{BalancePlant, Run, Support};
+use balance::{Run, Support};
 
 /// Why a scenario could not be run.
 #[derive(Debug)]
 pub enum SimError {
     /// The scenario, its model or its patient is invalid.
     Description(Diagnostics),
-    /// The scenario's model and patient are not among the compiled plants, or changed
-    /// since they were compiled.
-    NotCompiled(String),
+    /// The scenario's plant could not be prepared (derived and compiled).
+    Plant(String),
     /// The scenario is of another kind than the call expects.
     WrongKind(&'static str),
     /// Writing the outputs failed.
@@ -55,7 +54,7 @@ impl std::fmt::Display for SimError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             SimError::Description(d) => write!(f, "{d}"),
-            SimError::NotCompiled(m) => write!(f, "error: {m}"),
+            SimError::Plant(m) => write!(f, "error: {}", one_line(m)),
             SimError::WrongKind(expected) => write!(f, "error: not a `{expected}` scenario"),
             SimError::Output { path, reason } => {
                 write!(
@@ -97,77 +96,66 @@ pub fn simulate(
     let ScenarioKind::Balance(b) = &loaded.scenario.kind else {
         return Err(SimError::WrongKind("balance"));
     };
-    let module = plant_module(loaded)?;
-    let specs = sweep::specs(b);
-    let support = support(loaded);
-    let scenario = &loaded.scenario;
-    let runs = with_plant!(
-        module.as_str(),
-        run_balance(scenario, b, &specs, support, progress)
-    )
-    .ok_or_else(|| SimError::NotCompiled(format!("no compiled plant `{module}`")))?;
-    let joints = loaded
+    let push_points: Vec<String> = b.push.iter().filter_map(|p| p.at.clone()).collect();
+    let jit = plant::balance(&loaded.loaded.model, &push_points)?;
+    with_dof!(jit.dof(), simulate_jit(loaded, &jit, progress)).unwrap_or_else(|| {
+        Err(SimError::Plant(format!(
+            "{}: a balance scenario runs models of 1 to {} degrees of freedom",
+            loaded.loaded.model.source,
+            plant::MAX_BALANCE_DOF
+        )))
+    })
+}
+
+fn simulate_jit<const N: usize>(
+    loaded: &LoadedScenario,
+    jit: &std::sync::Arc<plant::JitModel>,
+    progress: bool,
+) -> Result<(Vec<Run>, Vec<String>), SimError> {
+    let nominal = jit
+        .plant::<N>()
+        .ok_or_else(|| SimError::Plant("the plant's degrees of freedom changed".into()))?;
+    simulate_on(loaded, &nominal, progress)
+}
+
+/// [`simulate`] on a plant of the caller's: the scenario's model as `nominal` (with
+/// its description's parameter values; for example the generated twin of the run-time
+/// plant, `exodyn_generated::cass5_balance_plant`).
+///
+/// # Errors
+/// [`SimError::WrongKind`] for another kind of scenario, [`SimError::Plant`] when
+/// `nominal` has other joints than the scenario's model.
+pub fn simulate_on<P: balance::BalancePlant<N>, const N: usize>(
+    loaded: &LoadedScenario,
+    nominal: &P,
+    progress: bool,
+) -> Result<(Vec<Run>, Vec<String>), SimError> {
+    let ScenarioKind::Balance(b) = &loaded.scenario.kind else {
+        return Err(SimError::WrongKind("balance"));
+    };
+    let joints: Vec<String> = loaded
         .loaded
         .model
         .joint_names()
         .iter()
         .map(|s| s.to_string())
         .collect();
-    Ok((runs, joints))
-}
-
-fn run_balance<P: BalancePlant<N>, const N: usize>(
-    scenario: &description::Scenario,
-    b: &description::Balance,
-    specs: &[balance::RunSpec],
-    support: Support,
-    progress: bool,
-) -> Vec<Run> {
-    sweep::run_all::<P, N>(scenario, b, specs, support, progress)
-}
-
-/// The compiled plant of the scenario's model and patient, checked to be current.
-fn plant_module(loaded: &LoadedScenario) -> Result<String, SimError> {
-    let model = &loaded.loaded.model;
-    let patient = model
-        .patient
-        .as_ref()
-        .map_or(String::new(), |p| p.source.clone());
-    let found = plants::PLANTS
-        .iter()
-        .find(|(_, m, p, _)| *m == model.source && *p == patient);
-    let Some((module, _, _, _)) = found else {
-        let known: Vec<String> = plants::PLANTS
-            .iter()
-            .map(|(_, m, p, _)| format!("{m} for {p}"))
-            .collect();
-        return Err(SimError::NotCompiled(format!(
-            "the simulator has no compiled plant of {} for {}; it has {}. Scenarios in descriptions/scenarios/ are compiled in when the simulator is built: add the scenario there and rebuild",
-            one_line(&model.source),
-            if patient.is_empty() { "no patient".to_string() } else { one_line(&patient).into_owned() },
-            known.join(", ")
-        )));
-    };
-    let current = exodyn_codegen::text::sha256_hex(model.source_text.as_bytes());
-    let compiled = with_plant!(*module, source_sha()).unwrap_or_default();
-    if compiled.0 != current
-        || compiled.1
-            != model
-                .patient
-                .as_ref()
-                .map_or(String::new(), |p| p.sha256.clone())
-    {
-        return Err(SimError::NotCompiled(format!(
-            "{} or its patient changed since the simulator was built; rebuild it (`cargo build --release`)",
-            one_line(&model.source)
+    if nominal.joint_names() != joints.as_slice() {
+        return Err(SimError::Plant(format!(
+            "the plant's joints {:?} are not the scenario model's {joints:?}",
+            nominal.joint_names()
         )));
     }
-    Ok(module.to_string())
-}
-
-/// The compiled plant's source and patient digests.
-fn source_sha<P: BalancePlant<N>, const N: usize>() -> (String, String) {
-    (P::SOURCE_SHA256.to_string(), P::PATIENT_SHA256.to_string())
+    let specs = sweep::specs(b);
+    let runs = sweep::run_all::<P, N>(
+        nominal,
+        &loaded.scenario,
+        b,
+        &specs,
+        support(loaded),
+        progress,
+    );
+    Ok((runs, joints))
 }
 
 /// The support polygon from the patient's feet: toe and heel around the ankle, half the
@@ -231,47 +219,6 @@ pub fn run_scenario(path: &Path, out: &Path, progress: bool) -> Result<Finished,
     })
 }
 
-/// The module of `table` (module, model label, patient label, source and patient
-/// digests) compiled for `model` and its patient, or why there is none.
-fn compiled(
-    table: &'static [(
-        &'static str,
-        &'static str,
-        &'static str,
-        &'static str,
-        &'static str,
-    )],
-    model: &description::Model,
-    what: &str,
-) -> Result<&'static str, SimError> {
-    let patient = model
-        .patient
-        .as_ref()
-        .map_or(String::new(), |p| p.source.clone());
-    let found = table
-        .iter()
-        .find(|(_, m, p, _, _)| *m == model.source && *p == patient);
-    let Some((module, _, _, source_sha, patient_sha)) = found else {
-        return Err(SimError::NotCompiled(format!(
-            "the simulator has no compiled {what} of {} for {}; scenarios in descriptions/scenarios/ are compiled in when the simulator is built: add the scenario there and rebuild",
-            one_line(&model.source),
-            if patient.is_empty() { "no patient".to_string() } else { one_line(&patient).into_owned() },
-        )));
-    };
-    let current = exodyn_codegen::text::sha256_hex(model.source_text.as_bytes());
-    let current_patient = model
-        .patient
-        .as_ref()
-        .map_or(String::new(), |p| p.sha256.clone());
-    if *source_sha != current || *patient_sha != current_patient {
-        return Err(SimError::NotCompiled(format!(
-            "{} or its patient changed since the simulator was built; rebuild it (`cargo build --release`)",
-            one_line(&model.source)
-        )));
-    }
-    Ok(module)
-}
-
 /// The runs of an aquatic scenario (one per drag law), computed but not written.
 ///
 /// # Errors
@@ -281,7 +228,6 @@ pub fn simulate_aquatic(loaded: &LoadedScenario) -> Result<Vec<aquatic::AquaticR
         return Err(SimError::WrongKind("aquatic"));
     };
     let model = &loaded.loaded.model;
-    let module = compiled(plants::AQUATIC, model, "aquatic model")?;
     // Each leg's full coordinates (hip, knee, ankle), from its swing sub-model.
     let leg = |name: &str| -> Option<[usize; 3]> {
         let spec = model
@@ -300,43 +246,79 @@ pub fn simulate_aquatic(loaded: &LoadedScenario) -> Result<Vec<aquatic::AquaticR
         full.try_into().ok()
     };
     let (Some(l), Some(r)) = (leg("swing_left"), leg("swing_right")) else {
-        return Err(SimError::NotCompiled(
+        return Err(SimError::Plant(
             "the model's swing sub-models do not move three joints each".into(),
         ));
     };
     let g = model.gravity.iter().map(|x| x * x).sum::<f64>().sqrt();
     let weight = model.links.iter().map(|k| k.inertial.mass).sum::<f64>() * g;
     let scenario = &loaded.scenario;
-    with_aquatic!(module, run_aquatic(scenario, a, model, [l, r], weight))
-        .ok_or_else(|| SimError::NotCompiled(format!("the legs of `{module}` do not assemble")))
-}
-
-#[allow(
-    clippy::too_many_arguments,
-    reason = "called by with_aquatic!, which passes the legs first"
-)]
-fn run_aquatic<L, R, F, const N: usize>(
-    left: &L,
-    right: &R,
-    full: F,
-    scenario: &description::Scenario,
-    a: &description::Aquatic,
-    model: &description::Model,
-    legs: [[usize; 3]; 2],
-    weight: f64,
-) -> Vec<aquatic::AquaticRun>
-where
-    L: exodyn_runtime::aquatic::LegModels<Real = f64> + Clone,
-    R: exodyn_runtime::aquatic::LegModels<Real = f64> + Clone,
-    F: exodyn_runtime::Kinematics<N, Real = f64>,
-{
+    let sub =
+        |name: &str| -> Result<(std::sync::Arc<exodyn_jit::plant::JitModel>, String), SimError> {
+            let missing = || {
+                SimError::Plant(format!(
+                "{}: an aquatic scenario's model needs the sub-models swing_left, stance_left, swing_right and stance_right; `{name}` is missing",
+                model.source
+            ))
+            };
+            let spec = model
+                .hydro
+                .as_ref()
+                .and_then(|h| h.sub_models.iter().find(|s| s.name == name))
+                .ok_or_else(missing)?;
+            let sub = model.sub_model(spec).map_err(|reason| {
+                SimError::Plant(format!("{}: sub-model `{name}`: {reason}", model.source))
+            })?;
+            let jit = plant::compile(&sub)?;
+            plant::require(
+                &jit,
+                &[
+                    FunctionId::Buoyancy,
+                    FunctionId::Drag,
+                    FunctionId::DragPublished,
+                    FunctionId::Reynolds,
+                ],
+            )?;
+            Ok((jit, model.links[spec.tip].name.clone()))
+        };
+    let legs = [
+        (sub("swing_left")?, sub("stance_left")?),
+        (sub("swing_right")?, sub("stance_right")?),
+    ];
     let body = aquatic::Body {
-        model: full,
+        model: plant::compile(model)?,
         description: model,
-        legs,
+        legs: [l, r],
         weight,
     };
-    aquatic::run_all::<L, R, F, N>(scenario, a, left, right, &body)
+    let dofs = (
+        legs[0].0 .0.dof(),
+        legs[0].1 .0.dof(),
+        legs[1].0 .0.dof(),
+        legs[1].1 .0.dof(),
+    );
+    let unsupported = || {
+        SimError::Plant(format!(
+            "{}: the aquatic emulator runs swing sub-models of 6 degrees of freedom (a planar pelvis and three joints) and stance sub-models of 3; these have {} and {} (left), {} and {} (right)",
+            model.source, dofs.0, dofs.1, dofs.2, dofs.3
+        ))
+    };
+    if dofs != (6, 3, 6, 3) {
+        return Err(unsupported());
+    }
+    let leg = |(swing, stance): &(
+        (std::sync::Arc<exodyn_jit::plant::JitModel>, String),
+        (std::sync::Arc<exodyn_jit::plant::JitModel>, String),
+    )| {
+        let (Some(w), Some(s)) = (swing.0.plant::<6>(), stance.0.plant::<3>()) else {
+            return Err(unsupported());
+        };
+        Leg::<_, _, 6, 3>::new(w, s, &stance.1).map_err(|e| {
+            SimError::Plant(format!("{}: the legs do not assemble: {e}", model.source))
+        })
+    };
+    let (left, right) = (leg(&legs[0])?, leg(&legs[1])?);
+    Ok(aquatic::run_all(scenario, a, &left, &right, &body))
 }
 
 /// The runs of a standing scenario (one per support and scaling factor, in parallel)
@@ -352,33 +334,37 @@ pub fn simulate_standing(
         return Err(SimError::WrongKind("standing"));
     };
     let model = &loaded.loaded.model;
-    let module = compiled(plants::STANDING, model, "standing-up plant")?;
     let body = standing::body::Body::new(model, st.passive).ok_or_else(|| {
-        SimError::NotCompiled(
+        SimError::Plant(
             "the model is not a three-link chain with shoulders on its last link".into(),
         )
     })?;
-    let filter = st
-        .filter_name
-        .as_ref()
-        .map_or(String::new(), |n| format!("{n}_filter"));
-    if let Some(path) = &st.filter {
-        let system = description::load_system(path).map_err(SimError::Description)?;
-        let current = exodyn_codegen::text::sha256_hex(system.source_text.as_bytes());
-        if !plants::FILTERS.contains(&(filter.as_str(), current.as_str())) {
-            return Err(SimError::NotCompiled(format!(
-                "the filter {} changed since the simulator was built, or was never compiled in; rebuild it (`cargo build --release`)",
-                one_line(&system.source)
-            )));
-        }
-    }
+    let jit = plant::compile(model)?;
+    plant::require(
+        &jit,
+        &[
+            FunctionId::ForwardDynamics,
+            FunctionId::MassMatrix,
+            FunctionId::Gravity,
+        ],
+    )?;
+    let plant = jit.plant::<3>().ok_or_else(|| {
+        SimError::Plant(format!(
+            "{}: a standing scenario's model has three degrees of freedom (ankle, knee, hip); this one has {}",
+            model.source,
+            jit.dof()
+        ))
+    })?;
     let scenario = &loaded.scenario;
-    let runs = with_standing!(module, filter.as_str(), run_standing(scenario, st, &body))
-        .ok_or_else(|| {
-            SimError::NotCompiled(format!(
-                "no compiled pair of plant `{module}` and filter `{filter}`; rebuild the simulator"
-            ))
-        })??;
+    let runs = match &st.filter {
+        Some(path) => {
+            let system = description::load_system(path).map_err(SimError::Description)?;
+            let filter = JitSystem::<7, 9, 6>::new(&system)
+                .map_err(|e| SimError::Plant(format!("{}: {e}", one_line(&system.source))))?;
+            run_standing(plant, filter, scenario, st, &body)?
+        }
+        None => run_standing(plant, standing::NoFilter, scenario, st, &body)?,
+    };
     Ok((runs, body))
 }
 
@@ -394,14 +380,14 @@ where
     S: exodyn_runtime::estimate::EkfModel<7, 9, 6, Real = f64> + Sync + FilterSystem,
 {
     if st.filter.is_some() && (filter.period() * scenario.control_rate - 1.0).abs() > 1e-9 {
-        return Err(SimError::NotCompiled(format!(
+        return Err(SimError::Plant(format!(
             "the filter's period is {} s but the scenario's control rate is {} Hz: the filter runs once per control period",
             filter.period(),
             scenario.control_rate
         )));
     }
     if st.filter.is_some() && !filter.set("force_rows", if st.force_rows_s34 { 1.0 } else { 0.0 }) {
-        return Err(SimError::NotCompiled(
+        return Err(SimError::Plant(
             "the filter has no runtime parameter `force_rows`".into(),
         ));
     }
@@ -421,6 +407,15 @@ pub trait FilterSystem {
     fn period(&self) -> f64;
     /// Sets the runtime parameter `name`; false when it has none of that name.
     fn set(&mut self, name: &str, value: f64) -> bool;
+}
+
+impl<const N: usize, const M: usize, const U: usize> FilterSystem for JitSystem<N, M, U> {
+    fn period(&self) -> f64 {
+        JitSystem::period(self)
+    }
+    fn set(&mut self, name: &str, value: f64) -> bool {
+        JitSystem::set(self, name, value)
+    }
 }
 
 impl FilterSystem for standing::NoFilter {

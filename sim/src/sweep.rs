@@ -124,6 +124,7 @@ fn family_specs(balance: &Balance, family: &str, sweep: &Sweep) -> Vec<RunSpec> 
 
 /// Runs every spec on plant `P`, in parallel, in spec order.
 pub fn run_all<P: BalancePlant<N>, const N: usize>(
+    nominal: &P,
     scenario: &Scenario,
     balance: &Balance,
     specs: &[RunSpec],
@@ -136,7 +137,7 @@ pub fn run_all<P: BalancePlant<N>, const N: usize>(
     let runs: Vec<Run> = specs
         .par_iter()
         .map(|spec| {
-            let run = balance::run::<P, N>(scenario, balance, spec, support);
+            let run = balance::run::<P, N>(nominal, scenario, balance, spec, support);
             let k = done.fetch_add(1, Ordering::Relaxed) + 1;
             if show {
                 let width = 30;

@@ -281,6 +281,15 @@ fn sc12_summary_records_the_e60_reading_against_the_thesis() {
 }
 
 /// The SC9 scenario with `edit` applied to its text.
+/// SC9's plant, as the simulator prepares it.
+fn sc09_plant() -> exodyn_sim::plant::JitPlant<5> {
+    let loaded = load("cass_sc09_ideal_push");
+    exodyn_sim::plant::balance(&loaded.loaded.model, &[])
+        .unwrap_or_else(|e| panic!("{e}"))
+        .plant::<5>()
+        .expect("cass5 has five degrees of freedom")
+}
+
 fn sc09_with(edit: impl Fn(&str) -> String) -> Run {
     let path = scenario_path("cass_sc09_ideal_push");
     let text = edit(&std::fs::read_to_string(&path).expect("readable"));
@@ -320,9 +329,8 @@ fn rk4_has_converged_at_one_step_per_control_period() {
 #[test]
 fn the_push_delivers_its_impulse() {
     use exodyn_runtime::{CentreOfMass, RigidBodyDynamics};
-    use exodyn_sim::plants::cass5_for_cass_thesis::Model;
     let run = sc09_with(|t| t.to_string());
-    let plant = Model::<f64>::default();
+    let plant = sc09_plant();
     let at = |t: f64| {
         run.samples
             .iter()
@@ -350,14 +358,13 @@ fn the_push_delivers_its_impulse() {
 #[test]
 fn the_inertia_push_accelerates_the_ankle_alone() {
     use exodyn_runtime::CentreOfMass;
-    use exodyn_sim::plants::cass5_for_cass_thesis::Model;
     let run = sc09_with(|t| {
         t.replace(
             "at: com }",
             "model: inertia, ankle: { sagittal: ankle_sagittal, coronal: ankle_coronal } }",
         )
     });
-    let plant = Model::<f64>::default();
+    let plant = sc09_plant();
     let h = plant.centre_of_mass(&[0.0; 5])[2];
     let d = 72.0 / (plant.total_mass() * h);
     let s = run

@@ -130,6 +130,14 @@ fn sc8_the_filter_recovers_a_known_support_force() {
     assert_eq!(pos.findings.refused, 0);
 }
 
+/// The standing plant, as the simulator prepares it.
+fn standing_plant(l: &LoadedScenario) -> exodyn_sim::plant::JitPlant<3> {
+    exodyn_sim::plant::compile(&l.loaded.model)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .plant::<3>()
+        .expect("three degrees of freedom")
+}
+
 /// The sensors the simulator synthesises are the paper's measurement model at the true
 /// state: `h(x, u) = z` to rounding, at random states and loads. The hip forces come from
 /// the same balance as rows 4–7 of `h`, so the independent part is the moment rows 8–9
@@ -139,8 +147,10 @@ fn the_sensors_are_the_filters_measurement_model_at_the_true_state() {
     let l = load("kamnik_sc08_ekf");
     let st = standing_of(&l);
     let body = standing::body::Body::new(&l.loaded.model, st.passive).expect("planar body");
-    let filter = exodyn_sim::plants::pdrama_filter::System::<f64>::new();
-    let plant = exodyn_sim::plants::kamnik3_for_kamnik_mt_standing::Model::<f64>::new();
+    let path = st.filter.as_ref().expect("SC8 has a filter");
+    let system = description::load_system(path).unwrap_or_else(|d| panic!("{d}"));
+    let filter = exodyn_sim::plant::JitSystem::<7, 9, 6>::new(&system).expect("compiled");
+    let plant = standing_plant(&l);
     let mut g = standing::Gaussian::new(7);
     for _ in 0..50 {
         let q = [
@@ -174,7 +184,7 @@ fn hand_kinematics_match_the_generated_plant() {
     let l = load("kamnik_sc05_unsupported");
     let st = standing_of(&l);
     let body = standing::body::Body::new(&l.loaded.model, st.passive).expect("planar body");
-    let plant = exodyn_sim::plants::kamnik3_for_kamnik_mt_standing::Model::<f64>::new();
+    let plant = standing_plant(&l);
     let mut g = standing::Gaussian::new(3);
     for _ in 0..20 {
         let q = [g.normal(), g.normal(), g.normal()];

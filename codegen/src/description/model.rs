@@ -486,6 +486,55 @@ impl Model {
         self.links.iter().map(|l| l.inertial.mass).sum()
     }
 
+    /// The plant of a balance experiment (Cass 2008, chapter 5): every inertial value of
+    /// every link with mass a runtime parameter, so that a run can scale masses,
+    /// inertias and centre-of-mass distances (SEEDS E57); Jacobians of `push_points`
+    /// besides the model's own; and the quantities a simulation needs.
+    pub fn balance_plant(&self, push_points: &[String]) -> Model {
+        let mut model = self.clone();
+        let mut symbolic = Vec::new();
+        for (i, link) in model.links.iter().enumerate() {
+            if link.inertial.mass <= 0.0 {
+                continue;
+            }
+            symbolic.push(SymbolicParameter {
+                link: i,
+                field: ParameterField::Mass,
+            });
+            symbolic.extend((0..3).map(|k| SymbolicParameter {
+                link: i,
+                field: ParameterField::Com(k),
+            }));
+            symbolic.extend(
+                [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)]
+                    .into_iter()
+                    .map(|(a, b)| SymbolicParameter {
+                        link: i,
+                        field: ParameterField::Inertia(a, b),
+                    }),
+            );
+        }
+        model.symbolic = symbolic;
+        for p in push_points {
+            if !model.jacobian_frames.contains(p) {
+                model.jacobian_frames.push(p.clone());
+            }
+        }
+        model.quantities = vec![
+            QuantityKind::Kinematics,
+            QuantityKind::CentreOfMass,
+            QuantityKind::CentreOfMassJacobian,
+            QuantityKind::Jacobians,
+            QuantityKind::MassMatrix,
+            QuantityKind::Coriolis,
+            QuantityKind::Gravity,
+            QuantityKind::InverseDynamics,
+            QuantityKind::ForwardDynamics,
+            QuantityKind::Linearisation,
+        ];
+        model
+    }
+
     /// The value the description gives a symbolic parameter (its default at run time).
     pub fn parameter_value(&self, p: &SymbolicParameter) -> f64 {
         let i = &self.links[p.link].inertial;

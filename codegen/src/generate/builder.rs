@@ -27,6 +27,7 @@ pub struct Builder {
     cargo: bool,
     source_root: Option<PathBuf>,
     patient: Option<PathBuf>,
+    balance_plants: Vec<(PathBuf, String, Vec<String>)>,
 }
 
 impl Builder {
@@ -54,6 +55,24 @@ impl Builder {
     /// in `description::system`), each generated as a module of its own.
     pub fn systems_in(mut self, dir: impl Into<PathBuf>) -> Self {
         self.system_dirs.push(dir.into());
+        self
+    }
+
+    /// Adds the balance-experiment plant of one description
+    /// ([`Model::balance_plant`](crate::description::Model::balance_plant): its inertial
+    /// values runtime parameters, Jacobians of `push_points`) as module `name`: the
+    /// compiled twin of the simulator's run-time plant, for comparisons and benchmarks.
+    pub fn balance_plant(
+        mut self,
+        path: impl Into<PathBuf>,
+        name: &str,
+        push_points: &[&str],
+    ) -> Self {
+        self.balance_plants.push((
+            path.into(),
+            name.to_string(),
+            push_points.iter().map(|p| p.to_string()).collect(),
+        ));
         self
     }
 
@@ -138,7 +157,12 @@ impl Builder {
         }
         let mut diagnostics = Vec::new();
         let mut outputs = Vec::new();
-        for path in self.inputs()? {
+        let plants = self
+            .balance_plants
+            .iter()
+            .map(|(p, n, x)| (p.clone(), Some((n, x))));
+        let inputs = self.inputs()?.into_iter().map(|p| (p, None));
+        for (path, plant) in inputs.chain(plants) {
             if self.cargo {
                 println!("cargo:rerun-if-changed={}", path.display());
             }
@@ -162,6 +186,10 @@ impl Builder {
                         if let Some(rel) = relative(file) {
                             patient.source = rel;
                         }
+                    }
+                    if let Some((name, push_points)) = plant {
+                        model = model.balance_plant(push_points);
+                        model.name = name.clone();
                     }
                     outputs.push(model)
                 }

@@ -25,6 +25,12 @@ pub struct GeneratedSystem {
     pub graph: Graph,
     /// Each function's name and outputs, in emission order.
     pub functions: Vec<(String, Vec<Quantity>)>,
+    /// The functions as the emitter took them (arguments and outputs), in emission
+    /// order: what `exodyn-jit` compiles at run time.
+    pub emitted: Vec<Function>,
+    /// For each measurement, the first one whose row of `H` is the same expression (the
+    /// chains of `EkfModel::next_with_row`).
+    pub first_with_row: Vec<usize>,
     /// The formatted Rust module.
     pub code: String,
 }
@@ -555,6 +561,7 @@ pub fn generate_system(
         fresh_name(&g, "u", false),
         fresh_name(&g, "p", false),
     );
+    let mut emitted = Vec::new();
     for (name, doc, outputs) in &functions {
         let mut inputs = vec![
             Input::array(&arg_x, x.clone()),
@@ -563,12 +570,14 @@ pub fn generate_system(
         if !p.is_empty() {
             inputs.push(Input::array(&arg_p, p.clone()));
         }
-        file.function(Function {
+        let function = Function {
             name: name.clone(),
             doc: format!("{doc}\n\nSystem `{}` ({how}), from `{}`.", s.name, s.source),
             inputs,
             outputs: outputs.clone(),
-        });
+        };
+        emitted.push(function.clone());
+        file.function(function);
     }
     for k in kernels {
         let mut inputs = Vec::new();
@@ -580,7 +589,7 @@ pub fn generate_system(
             }
         }
         inputs.extend(k.inputs);
-        file.function(Function {
+        let function = Function {
             name: k.name.clone(),
             doc: format!(
                 "{}\n\nA kernel of the filter for system `{}` ({how}), from `{}`. Matrix arguments\nare symmetric, column by column as nalgebra stores them; only entries on or below\nthe diagonal are read.",
@@ -588,13 +597,17 @@ pub fn generate_system(
             ),
             inputs,
             outputs: vec![k.output.clone()],
-        });
+        };
+        emitted.push(function.clone());
+        file.function(function);
         functions.push((k.name, String::new(), vec![k.output]));
     }
     let code = file.render(&g)?;
     Ok(GeneratedSystem {
         graph: g,
         functions: functions.into_iter().map(|(n, _, q)| (n, q)).collect(),
+        emitted,
+        first_with_row: first,
         code,
     })
 }

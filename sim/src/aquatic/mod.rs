@@ -11,7 +11,7 @@ use exodyn_runtime::aquatic::{
     Actuator, AquaticEmulator, AquaticInput, AquaticSettings, LegModels, LegSensors, LegTorques,
     PelvisSource, PhaseParams,
 };
-use exodyn_runtime::{DragMode, Kinematics};
+use exodyn_runtime::DragMode;
 
 use motion::LegMotion;
 
@@ -140,9 +140,9 @@ pub struct AquaticRun {
 
 /// The full model's view for stick figures: its frames' poses, the drag lines (link,
 /// start, direction, length in link frames) and each leg's full coordinates.
-pub struct Body<'a, F> {
+pub struct Body<'a> {
     /// The full model, compiled.
-    pub model: F,
+    pub model: std::sync::Arc<exodyn_jit::plant::JitModel>,
     /// Its description.
     pub description: &'a description::Model,
     /// Full coordinates of the left and right leg's hip, knee, ankle.
@@ -196,17 +196,16 @@ fn settings(a: &Aquatic, weight: f64, rate: f64, law: DragLaw) -> AquaticSetting
 }
 
 /// Runs every drag law of `a` through the emulator of legs `left`, `right`.
-pub fn run_all<L, R, F, const N: usize>(
+pub fn run_all<L, R>(
     scenario: &Scenario,
     a: &Aquatic,
     left: &L,
     right: &R,
-    body: &Body<'_, F>,
+    body: &Body<'_>,
 ) -> Vec<AquaticRun>
 where
     L: LegModels<Real = f64> + Clone,
     R: LegModels<Real = f64> + Clone,
-    F: Kinematics<N, Real = f64>,
 {
     a.drag
         .iter()
@@ -214,18 +213,17 @@ where
         .collect()
 }
 
-fn run<L, R, F, const N: usize>(
+fn run<L, R>(
     scenario: &Scenario,
     a: &Aquatic,
     law: DragLaw,
     left: L,
     right: R,
-    body: &Body<'_, F>,
+    body: &Body<'_>,
 ) -> AquaticRun
 where
     L: LegModels<Real = f64> + Clone,
     R: LegModels<Real = f64> + Clone,
-    F: Kinematics<N, Real = f64>,
 {
     let rate = scenario.control_rate;
     let settings = settings(a, body.weight, rate, law);
@@ -418,15 +416,17 @@ where
 
 /// The body's drag lines in the sagittal plane at the prescribed pose, the HAT placed by
 /// the pelvis the swing legs hung from.
-fn stick<F: Kinematics<N, Real = f64>, const N: usize>(
-    body: &Body<'_, F>,
+fn stick(
+    body: &Body<'_>,
     legs: &[LegMotion; 2],
     pelvis: &exodyn_runtime::aquatic::Pelvis<f64>,
 ) -> Vec<[(f64, f64); 2]> {
-    let mut q = [0.0; N];
+    let mut q = vec![0.0; body.model.dof()];
     for side in 0..2 {
         for j in 0..3 {
-            q[body.legs[side][j]] = legs[side].angle[j];
+            if let Some(slot) = q.get_mut(body.legs[side][j]) {
+                *slot = legs[side].angle[j];
+            }
         }
     }
     let (s, c) = pelvis.pitch.sin_cos();
@@ -445,7 +445,7 @@ fn stick<F: Kinematics<N, Real = f64>, const N: usize>(
         .iter()
         .filter_map(|line| {
             let name = &body.description.links[line.link].name;
-            let pose = body.model.frame_pose(body.model.frame_index(name)?, &q)?;
+            let pose = body.model.frame_pose(name, &q)?;
             let at = |x: f64| {
                 let local: [f64; 3] =
                     std::array::from_fn(|i| line.start[i] + x * line.direction[i]);
