@@ -253,34 +253,33 @@ pub fn simulate_aquatic(loaded: &LoadedScenario) -> Result<Vec<aquatic::AquaticR
     let g = model.gravity.iter().map(|x| x * x).sum::<f64>().sqrt();
     let weight = model.links.iter().map(|k| k.inertial.mass).sum::<f64>() * g;
     let scenario = &loaded.scenario;
-    let sub =
-        |name: &str| -> Result<(std::sync::Arc<exodyn_jit::plant::JitModel>, String), SimError> {
-            let missing = || {
-                SimError::Plant(format!(
+    let sub = |name: &str| -> Result<SubModel, SimError> {
+        let missing = || {
+            SimError::Plant(format!(
                 "{}: an aquatic scenario's model needs the sub-models swing_left, stance_left, swing_right and stance_right; `{name}` is missing",
                 model.source
             ))
-            };
-            let spec = model
-                .hydro
-                .as_ref()
-                .and_then(|h| h.sub_models.iter().find(|s| s.name == name))
-                .ok_or_else(missing)?;
-            let sub = model.sub_model(spec).map_err(|reason| {
-                SimError::Plant(format!("{}: sub-model `{name}`: {reason}", model.source))
-            })?;
-            let jit = plant::compile(&sub)?;
-            plant::require(
-                &jit,
-                &[
-                    FunctionId::Buoyancy,
-                    FunctionId::Drag,
-                    FunctionId::DragPublished,
-                    FunctionId::Reynolds,
-                ],
-            )?;
-            Ok((jit, model.links[spec.tip].name.clone()))
         };
+        let spec = model
+            .hydro
+            .as_ref()
+            .and_then(|h| h.sub_models.iter().find(|s| s.name == name))
+            .ok_or_else(missing)?;
+        let sub = model.sub_model(spec).map_err(|reason| {
+            SimError::Plant(format!("{}: sub-model `{name}`: {reason}", model.source))
+        })?;
+        let jit = plant::compile(&sub)?;
+        plant::require(
+            &jit,
+            &[
+                FunctionId::Buoyancy,
+                FunctionId::Drag,
+                FunctionId::DragPublished,
+                FunctionId::Reynolds,
+            ],
+        )?;
+        Ok((jit, model.links[spec.tip].name.clone()))
+    };
     let legs = [
         (sub("swing_left")?, sub("stance_left")?),
         (sub("swing_right")?, sub("stance_right")?),
@@ -306,10 +305,7 @@ pub fn simulate_aquatic(loaded: &LoadedScenario) -> Result<Vec<aquatic::AquaticR
     if dofs != (6, 3, 6, 3) {
         return Err(unsupported());
     }
-    let leg = |(swing, stance): &(
-        (std::sync::Arc<exodyn_jit::plant::JitModel>, String),
-        (std::sync::Arc<exodyn_jit::plant::JitModel>, String),
-    )| {
+    let leg = |(swing, stance): &(SubModel, SubModel)| {
         let (Some(w), Some(s)) = (swing.0.plant::<6>(), stance.0.plant::<3>()) else {
             return Err(unsupported());
         };
@@ -320,6 +316,9 @@ pub fn simulate_aquatic(loaded: &LoadedScenario) -> Result<Vec<aquatic::AquaticR
     let (left, right) = (leg(&legs[0])?, leg(&legs[1])?);
     Ok(aquatic::run_all(scenario, a, &left, &right, &body))
 }
+
+/// A compiled sub-model and the name of its tip link.
+type SubModel = (std::sync::Arc<plant::JitModel>, String);
 
 /// The runs of a standing scenario (one per support and scaling factor, in parallel)
 /// and the body they ran on, computed but not written.

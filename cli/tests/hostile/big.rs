@@ -120,7 +120,7 @@ fn a_million_comment_lines_are_fine() {
         format!("{}{ONE}", "#\n".repeat(1_000_000)),
     );
     let r = check_written(&path, ok());
-    assert!(r.elapsed < Duration::from_secs(10), "{:?}", r.elapsed);
+    assert!(r.elapsed < hang_limit(10), "{:?}", r.elapsed);
 }
 
 #[test]
@@ -303,7 +303,7 @@ fn hundred_thousand_states_stream() {
             OsStr::new("--states"),
             path.as_os_str(),
         ]),
-        Duration::from_secs(40),
+        hang_limit(40),
     );
     succeeds(&r);
     let results = r
@@ -335,7 +335,7 @@ fn a_billion_laughs_bomb_wide_and_deep() {
     }
     let path = write_case("laughs", "m.yaml", text);
     let r = check_written(&path, at(3, 5, "wrong type of value"));
-    assert!(r.elapsed < Duration::from_secs(5), "{:?}", r.elapsed);
+    assert!(r.elapsed < hang_limit(5), "{:?}", r.elapsed);
 }
 
 #[test]

@@ -37,8 +37,18 @@ use std::time::{Duration, Instant};
 
 // ============================================================================ harness
 
-/// The contract's timeout for one run of the binary.
-const TIMEOUT: Duration = Duration::from_secs(20);
+/// A hang limit of `secs` seconds on a quiet release build, scaled for what a test
+/// machine may be: ten times for a debug build, three for a release one, so that a
+/// loaded two-core machine never trips it. It catches hangs, never slowness (speed is
+/// measured by the benchmarks).
+fn hang_limit(secs: u64) -> Duration {
+    Duration::from_secs(secs * if cfg!(debug_assertions) { 10 } else { 3 })
+}
+
+/// The contract's hang limit for one run of the binary.
+fn timeout() -> Duration {
+    hang_limit(20)
+}
 
 /// Most bytes of standard error a bounded message may take.
 const BOUNDED: usize = 20_000;
@@ -242,7 +252,7 @@ fn run_for(mut cmd: Command, timeout: Duration) -> Run {
 }
 
 fn run(cmd: Command) -> Run {
-    run_for(cmd, TIMEOUT)
+    run_for(cmd, timeout())
 }
 
 /// Runs `cmd` with `input` written to its standard input (a pipe).
@@ -262,7 +272,7 @@ fn run_with_stdin(mut cmd: Command, input: Vec<u8>) -> Run {
     });
     let out = drain(child.stdout.take());
     let err = drain(child.stderr.take());
-    let (status, elapsed, peak_kib) = wait(&mut child, &what, TIMEOUT);
+    let (status, elapsed, peak_kib) = wait(&mut child, &what, timeout());
     let _ = writer.join();
     Run {
         what,

@@ -131,7 +131,7 @@ pub(crate) fn cargo_accepts(case: &str, name: &str) {
     .arg(out.join("Cargo.toml"))
     .current_dir(&dir)
     .stdin(Stdio::null());
-    let m = run_for(c, Duration::from_secs(60));
+    let m = run_for(c, hang_limit(60));
     assert!(
         m.code() == Some(0),
         "the crate generated for model name `{name}` has a manifest Cargo rejects:\n{}\n{}",

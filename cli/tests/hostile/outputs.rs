@@ -609,7 +609,7 @@ fn urdf_out_is_a_fifo() {
             OsStr::new("--out"),
             out.as_os_str(),
         ]),
-        Duration::from_secs(5),
+        hang_limit(5),
     );
     no_crash(&r);
 }
@@ -670,7 +670,7 @@ fn concurrent_generates_into_one_directory() {
         let mut successes = 0;
         for (what, mut child) in children {
             let err = drain(child.stderr.take());
-            let (status, elapsed, peak_kib) = wait(&mut child, &what, TIMEOUT);
+            let (status, elapsed, peak_kib) = wait(&mut child, &what, timeout());
             let r = Run {
                 what,
                 status,

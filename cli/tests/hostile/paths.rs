@@ -360,7 +360,7 @@ fn slow_crate_from_hostile_paths_builds() {
         .env_remove("CARGO_BUILD_TARGET")
         .current_dir(&dir)
         .stdin(Stdio::null());
-    let b = run_for(c, Duration::from_secs(240));
+    let b = run_for(c, hang_limit(240));
     assert_eq!(
         b.code(),
         Some(0),
@@ -571,7 +571,7 @@ fn model_path_is_a_fifo_without_a_writer() {
     }
     let r = run_for(
         exodyn([OsStr::new("check"), fifo.as_os_str()]),
-        Duration::from_secs(5),
+        hang_limit(5),
     );
     no_crash(&r);
     // Unblock a still-open reader, whatever happened.

@@ -20,7 +20,7 @@ pub(crate) fn closing_stdout_after(mut cmd: Command, keep: usize) -> Run {
         }
     }
     drop(stdout);
-    let (status, elapsed, peak_kib) = wait(&mut child, &what, TIMEOUT);
+    let (status, elapsed, peak_kib) = wait(&mut child, &what, timeout());
     head.truncate(got);
     Run {
         what,
@@ -56,7 +56,7 @@ pub(crate) fn full_stdout<S: AsRef<OsStr>>(args: &[S]) {
     let what = describe(&cmd);
     let mut child = cmd.spawn().expect("starts");
     let err = drain(child.stderr.take());
-    let (status, elapsed, peak_kib) = wait(&mut child, &what, TIMEOUT);
+    let (status, elapsed, peak_kib) = wait(&mut child, &what, timeout());
     let r = Run {
         what,
         status,
