@@ -166,7 +166,7 @@ pub(crate) fn compile(graph: &Graph, functions: &[emit::Function]) -> Result<Com
     let mut module = JITModule::new(builder);
     let imports = lower::Imports::declare(&mut module).map_err(|e| JitError::Codegen {
         function: "(imports)".into(),
-        reason: e.to_string(),
+        reason: e,
     })?;
     let pointer = module.target_config().pointer_type();
     let mut ctx = module.make_context();

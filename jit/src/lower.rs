@@ -11,7 +11,7 @@ use cranelift_codegen::ir::{
 };
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::JITModule;
-use cranelift_module::{FuncId, Linkage, Module, ModuleError};
+use cranelift_module::{FuncId, Linkage, Module};
 use exodyn_codegen::emit;
 use exodyn_codegen::symbolic::{Graph, Id, LExpr, Policy, Schedule, SymbolId, Unary};
 
@@ -27,7 +27,7 @@ pub(crate) struct Imports {
 }
 
 impl Imports {
-    pub(crate) fn declare(module: &mut JITModule) -> Result<Imports, ModuleError> {
+    pub(crate) fn declare(module: &mut JITModule) -> Result<Imports, String> {
         let f64_sig = |module: &JITModule, args: usize| {
             let mut s = module.make_signature();
             for _ in 0..args {
@@ -39,7 +39,9 @@ impl Imports {
         let one = f64_sig(module, 1);
         let two = f64_sig(module, 2);
         let mut declare = |name: &str, sig: &cranelift_codegen::ir::Signature| {
-            module.declare_function(name, Linkage::Import, sig)
+            module
+                .declare_function(name, Linkage::Import, sig)
+                .map_err(|e| e.to_string())
         };
         let unary = [
             (Unary::Sin, declare("exodyn_sin", &one)?),
@@ -56,7 +58,9 @@ impl Imports {
         let mut sc = module.make_signature();
         sc.params.push(AbiParam::new(types::F64));
         sc.params.push(AbiParam::new(pointer));
-        let sin_cos = module.declare_function("exodyn_sin_cos", Linkage::Import, &sc)?;
+        let sin_cos = module
+            .declare_function("exodyn_sin_cos", Linkage::Import, &sc)
+            .map_err(|e| e.to_string())?;
         Ok(Imports {
             unary,
             atan2,

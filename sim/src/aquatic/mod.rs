@@ -422,10 +422,10 @@ fn stick(
     pelvis: &exodyn_runtime::aquatic::Pelvis<f64>,
 ) -> Vec<[(f64, f64); 2]> {
     let mut q = vec![0.0; body.model.dof()];
-    for side in 0..2 {
-        for j in 0..3 {
-            if let Some(slot) = q.get_mut(body.legs[side][j]) {
-                *slot = legs[side].angle[j];
+    for (coordinates, leg) in body.legs.iter().zip(legs) {
+        for (&i, &angle) in coordinates.iter().zip(&leg.angle) {
+            if let Some(slot) = q.get_mut(i) {
+                *slot = angle;
             }
         }
     }
