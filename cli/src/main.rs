@@ -4,19 +4,21 @@
 //! an I/O failure. Nothing here panics: every write to standard output goes through
 //! [`Out`], which treats a closed pipe (`exodyn … | head`) as the end of the output and
 //! any other write error (`> /dev/full`) as a failure with a message.
+#![forbid(unsafe_code)]
 
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-use exodyn_codegen::demo::TwoLinkPendulum;
+use exodyn_cli::commands::demo::TwoLinkPendulum;
+use exodyn_cli::commands::eval::{self as evaluate, EvalError, Evaluator};
+use exodyn_cli::commands::{anthropometry as report, lqr, urdf};
 use exodyn_codegen::description::{self, chain_yaml, ChainAxes, Diagnostics, Loaded, Model};
-use exodyn_codegen::evaluate::{self, EvalError};
 use exodyn_codegen::generate::{
     generate, write_crate, write_files, write_if_changed, CrateOptions, Options, RuntimeDependency,
 };
-use exodyn_codegen::{report, text, urdf, GenerateError};
+use exodyn_codegen::{text, GenerateError};
 
 /// Derives rigid-body dynamics of human and exoskeleton link chains and writes them as
 /// allocation-free, no_std Rust.
@@ -419,7 +421,7 @@ fn check(a: &ModelArgs, out: &mut Out) -> Result<(), Failure> {
         model.name,
         model.links.len(),
         model.dof(),
-        model.total_mass()
+        text::number(model.total_mass())
     ))
 }
 
@@ -506,7 +508,27 @@ fn simulate(scenario: &Path, dir: &Path, out: &mut Out) -> Result<(), Failure> {
         ));
     }
     let start = std::time::Instant::now();
-    match exodyn_sim::run_scenario(scenario, dir, true) {
+    // A progress bar on a terminal, redrawn as each run of a sweep finishes.
+    let bar = |done: usize, total: usize| {
+        if total > 1 {
+            let width = 30;
+            let filled = width * done / total;
+            eprint!(
+                "\r[{}{}] {done}/{total} runs",
+                "#".repeat(filled),
+                " ".repeat(width - filled)
+            );
+            if done == total {
+                eprintln!();
+            }
+        }
+    };
+    let progress: Option<exodyn_sim::Progress> = if std::io::stderr().is_terminal() {
+        Some(&bar)
+    } else {
+        None
+    };
+    match exodyn_sim::run_scenario(scenario, dir, progress) {
         Ok(done) => out.write(&format!(
             "{}{} runs ({} stable) in {:.1} s; wrote {} files into {}\n",
             done.reports,
@@ -582,9 +604,9 @@ fn lqr(
     let design = exodyn_codegen::control::design(&model, &spec)
         .map_err(|e| Failure::input(format!("error: {e}")))?;
     let text = if json {
-        exodyn_codegen::control::report::json(&design)
+        lqr::json(&design)
     } else {
-        exodyn_codegen::control::report::table(&design)
+        lqr::table(&design)
     };
     out.write(&text)
 }
@@ -652,11 +674,13 @@ fn eval(a: &ModelArgs, states: &Path, out: &mut Out) -> Result<(), Failure> {
     };
     // First pass: evaluate everything and discard it, so that bad input (malformed, or
     // a state where the dynamics are not finite) writes nothing.
-    if let Err(e) = evaluate::evaluate_states(&model, &label, open()?, &mut std::io::sink()) {
+    let evaluator = Evaluator::new(&model).map_err(|e| eval_failure(e, states, None))?;
+    if let Err(e) = evaluator.check(&label, open()?) {
         return Err(eval_failure(e, states, piped.as_deref()));
     }
     let mut buffer = std::io::BufWriter::new(OutWriter(out));
-    evaluate::evaluate_states(&model, &label, open()?, &mut buffer)
+    evaluator
+        .write(&label, open()?, &mut buffer)
         .map_err(|e| eval_failure(e, states, piped.as_deref()))?;
     buffer
         .flush()

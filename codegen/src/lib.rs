@@ -21,9 +21,11 @@
 //! boundaries (see `ARCHITECTURE.md`): [`description`] (the validated model types),
 //! [`anthropometry`] (plain numbers: tables, bodies, segments), [`mechanics`] (the traced
 //! algorithms and the catalogue of generated functions, [`FunctionId`]), [`symbolic`]
-//! (the expression graph, usable alone) and [`emit`] (the Rust emitter). The command
-//! back-ends [`evaluate`], [`report`], [`urdf`] and [`demo`] serve the `exodyn` binary;
-//! [`text`] holds the identifier rule and the escapes every stage shares.
+//! (the expression graph, usable alone) and [`emit`] (the Rust emitter); [`text`] holds
+//! the identifier rule and the escapes every stage shares. The command back-ends
+//! (`exodyn eval`, `anthropometry`, `lqr`, `urdf`, `demo`) live with the commands, in
+//! `exodyn-cli`.
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![allow(
     clippy::needless_range_loop,
@@ -32,16 +34,12 @@
 
 pub mod anthropometry;
 pub mod control;
-pub mod demo;
 pub mod description;
 pub mod emit;
-pub mod evaluate;
 pub mod generate;
 pub mod mechanics;
-pub mod report;
 pub mod symbolic;
 pub mod text;
-pub mod urdf;
 
 pub use description::{load, Diagnostics, Loaded, Model};
 pub use generate::{

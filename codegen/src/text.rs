@@ -1,6 +1,6 @@
 //! Text that crosses from a user's files into generated files and messages: the one
-//! identifier rule, escapes for comments and TOML strings, SHA-256, and bounded echoes of
-//! user text.
+//! identifier rule, escapes for comments and TOML strings, SHA-256, bounded echoes of
+//! user text, and numbers formatted for people.
 //!
 //! **Invariant:** a leaf module: it depends on nothing else in the crate, so
 //! `description`, `symbolic` and `emit` can all use it without depending on each other.
@@ -216,6 +216,18 @@ pub fn sha256_hex(data: &[u8]) -> String {
     out
 }
 
+/// A number for people: at most four decimals, trailing zeros dropped (`59.13`, not
+/// `59.129999999999995`; `-0` is `0`).
+pub fn number(x: f64) -> String {
+    let s = format!("{x:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -286,6 +298,14 @@ mod tests {
             "{b}"
         );
         assert_eq!(quoted("a\tb", 10), "`a\\tb`");
+    }
+
+    #[test]
+    fn numbers_for_people_drop_float_noise() {
+        assert_eq!(number(59.129999999999995), "59.13");
+        assert_eq!(number(2.0), "2");
+        assert_eq!(number(-0.00001), "0");
+        assert_eq!(number(0.12345), "0.1235");
     }
 
     #[test]

@@ -242,7 +242,8 @@ pub fn pdrama_filter<T: exodyn_runtime::linalg::Scalar>() -> PdramaEkf<T> {
 #[inline(never)]
 pub fn exodyn_pdrama_step_f32(filter: &mut PdramaEkf<f32>, z: &[f32; 9], u: &[f32; 6]) -> [f32; 2] {
     let system = pdrama::System::<f32>::new();
-    filter.predict(&system, u);
+    // A refused time update keeps the estimate; the filter's stats count it.
+    let _ = filter.predict(&system, u);
     filter.update_sequential(&system, z, u, &[true; 9]);
     let x = filter.state();
     [x[5], x[6]]

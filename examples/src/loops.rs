@@ -263,7 +263,8 @@ impl<T: Scalar> Loop<T, 15, 2> for PdramaLoop<T> {
 
     fn control(&mut self, ch: &[T; 15]) -> [T; 2] {
         let (z, u): ([T; 9], [T; 6]) = (first(ch, 0), first(ch, 9));
-        self.filter.predict(&self.system, &u);
+        // A refused time update keeps the estimate; the filter's stats count it.
+        let _ = self.filter.predict(&self.system, &u);
         self.filter
             .update_sequential(&self.system, &z, &u, &[true; 9]);
         let x = self.filter.state();

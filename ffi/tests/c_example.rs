@@ -88,6 +88,12 @@ fn run_c_example() -> Option<String> {
     let out = match compile.output() {
         Ok(out) => out,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            // CI never passes on a check it did not run.
+            assert!(
+                std::env::var_os("CI").is_none(),
+                "no C compiler ({}), and CI is set: the C example must run in CI",
+                cc.to_string_lossy()
+            );
             eprintln!(
                 "WARNING: ****************************************************************\n\
                  WARNING: no C compiler ({}): the C example was NOT compiled or checked.\n\

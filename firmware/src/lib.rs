@@ -17,6 +17,7 @@
 //! support-force components, 2 kHz). Each tick goes through the runtime's safety
 //! supervisor (`exodyn_runtime::safety`), which the scripts exercise with injected
 //! faults.
+#![forbid(unsafe_code)]
 #![no_std]
 #![deny(missing_docs)]
 

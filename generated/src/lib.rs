@@ -19,6 +19,7 @@
 //! assert!(lean[1].abs() > 10.0);
 //! assert_eq!(cass5_fixed::DOF, 5);
 //! ```
+#![forbid(unsafe_code)]
 #![no_std]
 #![deny(missing_docs)]
 

@@ -36,10 +36,15 @@
 //! assert_eq!(tau[0], 4.905 * libm::sin(0.5));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
-
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
+#[allow(unsafe_code, reason = "executable memory and the call into it")]
 mod code;
+#[allow(
+    unsafe_code,
+    reason = "`sin_cos` writes through the compiled code's pointer"
+)]
 mod libcalls;
 mod lower;
 pub mod plant;

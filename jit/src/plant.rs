@@ -53,6 +53,34 @@ impl std::fmt::Display for PlantError {
 
 impl std::error::Error for PlantError {}
 
+/// Which of a derivation's functions a [`JitModel`] compiles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Selection {
+    /// The functions the model traits call: every function but `coriolis_matrix`,
+    /// `cass_form` and `link_centres_of_mass` (cubic or unused by a plant; most of the
+    /// compile time of a large model) and, beside the LDLᵀ `forward_dynamics`, the ABA
+    /// one.
+    Plant,
+    /// Every function of the derivation, as the generator emits them.
+    Every,
+}
+
+impl Selection {
+    fn keeps(self, id: &FunctionId, derivation: &Derivation) -> bool {
+        match (self, id) {
+            (Selection::Every, _) => true,
+            (
+                Selection::Plant,
+                FunctionId::CoriolisMatrix | FunctionId::CassForm | FunctionId::LinkCentresOfMass,
+            ) => false,
+            (Selection::Plant, FunctionId::ForwardDynamicsAba) => {
+                derivation.function(&FunctionId::ForwardDynamics).is_none()
+            }
+            (Selection::Plant, _) => true,
+        }
+    }
+}
+
 /// Which compiled function each trait method calls, by position in `functions`.
 #[derive(Default)]
 struct Slots {
@@ -114,7 +142,8 @@ impl std::fmt::Debug for JitModel {
 }
 
 impl JitModel {
-    /// Derives `model` and compiles every function of its derivation.
+    /// Derives `model` and compiles the functions its plant calls
+    /// ([`Selection::Plant`]).
     ///
     /// # Errors
     /// [`PlantError`] when the derivation, the LQR design or the compilation fails.
@@ -124,10 +153,11 @@ impl JitModel {
             Some(spec) => Some(control::design(model, spec).map_err(PlantError::Control)?),
             None => None,
         };
-        Self::from_derivation(model, &derivation, lqr.as_ref())
+        Self::from_derivation(model, &derivation, lqr.as_ref(), Selection::Plant)
     }
 
-    /// Compiles the functions of `derivation` (of `model`), with `lqr` its design.
+    /// Compiles the `selection` of the functions of `derivation` (of `model`), with
+    /// `lqr` its design.
     ///
     /// # Errors
     /// [`PlantError::Jit`] when the compilation fails.
@@ -135,14 +165,19 @@ impl JitModel {
         model: &Model,
         derivation: &Derivation,
         lqr: Option<&Lqr>,
+        selection: Selection,
     ) -> Result<JitModel, PlantError> {
-        let emitted = generate::functions(model, derivation);
-        let compiled = super::compile(&derivation.graph, &emitted).map_err(PlantError::Jit)?;
-        let functions: Vec<(FunctionId, JitFunction)> = derivation
+        let (ids, emitted): (Vec<FunctionId>, Vec<_>) = derivation
             .functions
             .iter()
-            .zip(compiled.functions())
-            .map(|(d, f)| (d.id.clone(), f.clone()))
+            .zip(generate::functions(model, derivation))
+            .filter(|(d, _)| selection.keeps(&d.id, derivation))
+            .map(|(d, f)| (d.id.clone(), f))
+            .unzip();
+        let compiled = super::compile(&derivation.graph, &emitted).map_err(PlantError::Jit)?;
+        let functions: Vec<(FunctionId, JitFunction)> = ids
+            .into_iter()
+            .zip(compiled.functions().iter().cloned())
             .collect();
         let at = |id: FunctionId| functions.iter().position(|(f, _)| *f == id);
         let forward = derivation.forward_dynamics().map(|f| f.id.clone());
@@ -241,6 +276,12 @@ impl JitModel {
     /// The compiled function `id`, if the derivation has it.
     pub fn function(&self, id: &FunctionId) -> Option<&JitFunction> {
         self.functions.iter().find(|(f, _)| f == id).map(|(_, f)| f)
+    }
+
+    /// The compiled forward dynamics the plant integrates with: `forward_dynamics`
+    /// (LDLᵀ) when the derivation has it, else `forward_dynamics_aba`.
+    pub fn forward_dynamics(&self) -> Option<&JitFunction> {
+        self.slots.forward_dynamics.map(|i| &self.functions[i].1)
     }
 
     /// Every compiled function, in the derivation's order.

@@ -10,7 +10,7 @@ use exodyn_codegen::description;
 use exodyn_codegen::generate;
 use exodyn_codegen::mechanics::Derivation;
 use exodyn_codegen::symbolic::{EvalOptions, Tape};
-use exodyn_jit::plant::JitModel;
+use exodyn_jit::plant::{JitModel, Selection};
 use exodyn_runtime::{CentreOfMass, Kinematics, Plant, RigidBodyDynamics};
 
 /// A small deterministic generator (xorshift64*), values in [-1, 1).
@@ -53,7 +53,8 @@ fn every_function_of_every_shipped_model_agrees_with_the_interpreter() {
         }
         for model in models {
             let derivation = Derivation::new(&model).expect("derivation");
-            let jit = JitModel::from_derivation(&model, &derivation, None).expect("compiled");
+            let jit = JitModel::from_derivation(&model, &derivation, None, Selection::Every)
+                .expect("compiled");
             for (f, d) in generate::functions(&model, &derivation)
                 .iter()
                 .zip(&derivation.functions)

@@ -14,6 +14,7 @@
 //! assert!((pendulum_gravity(1.0_f64, 0.5, 0.3) - 1.449_4).abs() < 1e-3);
 //! assert!((pendulum_gravity(1.0_f32, 0.5, 0.3) - 1.449_4).abs() < 1e-3);
 //! ```
+#![deny(unsafe_code)]
 #![no_std]
 #![deny(missing_docs)]
 

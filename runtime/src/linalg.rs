@@ -83,6 +83,7 @@ pub struct Ldlt<T, const N: usize> {
 impl<T: Scalar, const N: usize> Ldlt<T, N> {
     /// Factorises `a`; `None` unless every pivot is positive and finite, which holds
     /// exactly when `a` is (numerically) positive definite.
+    #[must_use]
     pub fn new(a: &Matrix<T, N, N>) -> Option<Self> {
         let zero = <T as Real>::zero();
         let mut l = [[zero; N]; N];

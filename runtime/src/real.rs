@@ -198,6 +198,7 @@ macro_rules! impl_real {
 /// BENCHMARKS.md, "Firmware"). Both are correctly rounded (IEEE 754; NaN for negative
 /// input).
 #[inline(always)]
+#[allow(unsafe_code, reason = "one FPU instruction the compiler does not emit")]
 fn sqrt_f32(x: f32) -> f32 {
     #[cfg(all(target_arch = "arm", target_abi = "eabihf"))]
     {

@@ -35,7 +35,7 @@ fn suite(c: &mut Criterion) {
     let loaded: Vec<LoadedScenario> = SCENARIOS.iter().map(|s| load(s)).collect();
     let runs: usize = loaded
         .iter()
-        .map(|l| exodyn_sim::simulate(l, false).expect("runs").0.len())
+        .map(|l| exodyn_sim::simulate(l, None).expect("runs").0.len())
         .sum();
     eprintln!("chapter 5: {runs} runs");
     let compiled = Compiled::<f64>::default();
@@ -44,7 +44,7 @@ fn suite(c: &mut Criterion) {
     g.bench_function("sc09_to_sc13_compiled", |b| {
         b.iter(|| {
             for l in &loaded {
-                black_box(exodyn_sim::simulate_on(l, &compiled, false).expect("runs"));
+                black_box(exodyn_sim::simulate_on(l, &compiled, None).expect("runs"));
             }
         })
     });
@@ -52,7 +52,7 @@ fn suite(c: &mut Criterion) {
     g.bench_function("sc09_to_sc13_runtime", |b| {
         b.iter(|| {
             for l in &loaded {
-                black_box(exodyn_sim::simulate(l, false).expect("runs"));
+                black_box(exodyn_sim::simulate(l, None).expect("runs"));
             }
         })
     });

@@ -285,6 +285,9 @@ pub fn run<P: BalancePlant<N>, const N: usize>(
         (start, acts, suspended)
     });
     let mut samples = Vec::new();
+    // The centre of mass at every control period: the outcome is measured on it, so it
+    // does not depend on the output rate.
+    let mut track: Vec<(f64, [f64; 3])> = Vec::with_capacity(ticks as usize + 1);
     let mut sticks = Vec::new();
     let mut diverged = false;
     let mut saturated_ticks = 0u64;
@@ -333,6 +336,8 @@ pub fn run<P: BalancePlant<N>, const N: usize>(
                 hyperextension = true;
             }
         }
+        let com = plant.centre_of_mass(&q);
+        track.push((t, com));
         if tick % record_every == 0 {
             samples.push(Sample {
                 t,
@@ -341,7 +346,7 @@ pub fn run<P: BalancePlant<N>, const N: usize>(
                 feedback: out.feedback.iter().copied().collect(),
                 gravity: out.gravity.iter().copied().collect(),
                 total: out.total.iter().copied().collect(),
-                com: plant.centre_of_mass(&q),
+                com,
             });
         }
         if tick % stick_every == 0 && t <= 4.0 {
@@ -396,7 +401,7 @@ pub fn run<P: BalancePlant<N>, const N: usize>(
         }
     }
     let outcome = measure(
-        &samples,
+        &track,
         spec.push.as_ref(),
         balance,
         support,
@@ -415,13 +420,13 @@ pub fn run<P: BalancePlant<N>, const N: usize>(
     }
 }
 
-/// The outcome of a run from its samples.
+/// The outcome of a run from its centre of mass at every control period, `(t, com)`.
 #[allow(
     clippy::too_many_arguments,
     reason = "the run's accumulated measurements"
 )]
 fn measure(
-    samples: &[Sample],
+    track: &[(f64, [f64; 3])],
     push: Option<&Push>,
     balance: &Balance,
     support: Support,
@@ -435,9 +440,9 @@ fn measure(
     let onset = push.map_or(0.0, |p| p.start);
     // Excursion in the push plane: signed along the push for sagittal pushes, along y for
     // lateral ones; without a push, the horizontal distance.
-    let excursion = |s: &Sample| -> f64 {
-        let dx = s.com[0] - com0[0];
-        let dy = s.com[1] - com0[1];
+    let excursion = |&(_, com): &(f64, [f64; 3])| -> f64 {
+        let dx = com[0] - com0[0];
+        let dy = com[1] - com0[1];
         match push.map(|p| p.direction) {
             Some(Direction::Anterior) | Some(Direction::Posterior) => dx.abs(),
             Some(Direction::Lateral) => dy.abs(),
@@ -448,30 +453,30 @@ fn measure(
     let mut peak_time = onset;
     let mut lean = [0.0f64; 3];
     let mut outside = false;
-    for s in samples {
+    for s @ &(t, com) in track {
         let e = excursion(s);
         if e > peak {
             peak = e;
-            peak_time = s.t;
+            peak_time = t;
         }
-        let z = (s.com[2]).max(1e-6);
-        let sag = (s.com[0]).atan2(z);
-        let cor = (s.com[1]).atan2(z);
+        let z = (com[2]).max(1e-6);
+        let sag = (com[0]).atan2(z);
+        let cor = (com[1]).atan2(z);
         lean[0] = lean[0].max(sag);
         lean[1] = lean[1].max(-sag);
         lean[2] = lean[2].max(cor.abs());
-        if s.com[0] > support.anterior
-            || -s.com[0] > support.posterior
-            || s.com[1].abs() > support.lateral
+        if com[0] > support.anterior
+            || -com[0] > support.posterior
+            || com[1].abs() > support.lateral
         {
             outside = true;
         }
     }
     let after = |from: f64, level: f64| -> Option<f64> {
-        samples
+        track
             .iter()
-            .find(|s| s.t >= from && excursion(s) <= level)
-            .map(|s| s.t)
+            .find(|s| s.0 >= from && excursion(s) <= level)
+            .map(|s| s.0)
     };
     let return40 = if peak > 0.0 {
         after(peak_time, 0.4 * peak)
@@ -479,10 +484,10 @@ fn measure(
         None
     };
     let band = (0.05 * peak).max(1e-3);
-    let settled_from = samples
+    let settled_from = track
         .iter()
         .rposition(|s| excursion(s) > band)
-        .map_or(Some(onset), |k| samples.get(k + 1).map(|s| s.t));
+        .map_or(Some(onset), |k| track.get(k + 1).map(|s| s.0));
     let [max_feedback, max_gravity, max_sum, max_total] = maxima;
     let lean_exceeded = [
         lean[0] > balance.limits.lean_anterior,

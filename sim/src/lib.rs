@@ -13,6 +13,7 @@
 //! **Invariant:** the plant is never the interpreter: it is native code of the functions
 //! the generator emits for a firmware, in `f64` (bit for bit the generated Rust's
 //! results: `tests/tests/runtime_plants.rs`).
+#![forbid(unsafe_code)]
 
 pub mod aquatic;
 pub mod balance;
@@ -31,6 +32,7 @@ use exodyn_jit::system::JitSystem;
 use exodyn_runtime::aquatic::Leg;
 
 use balance::{Run, Support};
+pub use sweep::Progress;
 
 /// Why a scenario could not be run.
 #[derive(Debug)]
@@ -91,7 +93,7 @@ pub struct Finished {
 /// [`SimError`] when the scenario is invalid or not compiled.
 pub fn simulate(
     loaded: &LoadedScenario,
-    progress: bool,
+    progress: Option<Progress>,
 ) -> Result<(Vec<Run>, Vec<String>), SimError> {
     let ScenarioKind::Balance(b) = &loaded.scenario.kind else {
         return Err(SimError::WrongKind("balance"));
@@ -110,7 +112,7 @@ pub fn simulate(
 fn simulate_jit<const N: usize>(
     loaded: &LoadedScenario,
     jit: &std::sync::Arc<plant::JitModel>,
-    progress: bool,
+    progress: Option<Progress>,
 ) -> Result<(Vec<Run>, Vec<String>), SimError> {
     let nominal = jit
         .plant::<N>()
@@ -128,7 +130,7 @@ fn simulate_jit<const N: usize>(
 pub fn simulate_on<P: balance::BalancePlant<N>, const N: usize>(
     loaded: &LoadedScenario,
     nominal: &P,
-    progress: bool,
+    progress: Option<Progress>,
 ) -> Result<(Vec<Run>, Vec<String>), SimError> {
     let ScenarioKind::Balance(b) = &loaded.scenario.kind else {
         return Err(SimError::WrongKind("balance"));
@@ -185,7 +187,11 @@ fn support(loaded: &LoadedScenario) -> Support {
 ///
 /// # Errors
 /// [`SimError`].
-pub fn run_scenario(path: &Path, out: &Path, progress: bool) -> Result<Finished, SimError> {
+pub fn run_scenario(
+    path: &Path,
+    out: &Path,
+    progress: Option<Progress>,
+) -> Result<Finished, SimError> {
     let loaded = description::load_scenario(path).map_err(SimError::Description)?;
     let b = match &loaded.scenario.kind {
         ScenarioKind::Balance(b) => b,
@@ -195,7 +201,7 @@ pub fn run_scenario(path: &Path, out: &Path, progress: bool) -> Result<Finished,
     let (runs, joints) = simulate(&loaded, progress)?;
     let joints: Vec<&str> = joints.iter().map(String::as_str).collect();
     let scenario = &loaded.scenario;
-    let (reports_md, reports_json) = report::reports(b, &runs, &joints);
+    let (reports_md, reports_json) = report::reports(b, &runs, &joints, &loaded.loaded.model);
     let summary = report::markdown(scenario, &runs, &joints, &reports_md);
     let mut files: Vec<(String, Vec<u8>)> = Vec::new();
     for r in &runs {

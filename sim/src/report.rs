@@ -6,7 +6,8 @@
 
 use std::fmt::Write as _;
 
-use exodyn_codegen::description::{Balance, Scenario};
+use exodyn_codegen::description::{Balance, Model, Push, Scenario};
+use exodyn_codegen::text::number;
 use serde_json::{json, Value};
 
 use crate::balance::Run;
@@ -327,8 +328,28 @@ pub fn thesis_tables(runs: &[Run], joints: &[&str]) -> (String, Value) {
     (md, Value::Array(json_rows))
 }
 
-/// The 40 % return time beside the thesis's (SC9).
-pub fn return_time(runs: &[Run]) -> (String, Value) {
+/// What a push is, in words: force, duration, direction, where and how it acts.
+fn describe_push(p: &Push) -> String {
+    let at = match &p.at {
+        None => "the whole-body centre of mass".to_string(),
+        Some(frame) => format!("`{frame}`"),
+    };
+    let how = match p.inertia_model {
+        None => "through its Jacobian (E45, E58's physical reading)",
+        Some(_) => "through the inertia model `F = A_o d` (E58 as printed)",
+    };
+    format!(
+        "{} N {} for {} ms from t = {} s at {at} {how}",
+        number(p.force),
+        p.direction.as_str(),
+        number(p.duration * 1e3),
+        number(p.start)
+    )
+}
+
+/// The 40 % return time beside the thesis's (SC9), with what was simulated: the
+/// runs' pushes on `model` for its patient.
+pub fn return_time(runs: &[Run], balance: &Balance, model: &Model) -> (String, Value) {
     let mut md = String::from("## 40 % return time (Cass 2008, §5.2)\n\n| run | from push onset (s) | from the COM peak (s) | thesis, exoskeleton (s) | Tian & He's subjects (s) |\n| --- | --- | --- | --- | --- |\n");
     let mut rows = Vec::new();
     for r in runs {
@@ -344,7 +365,28 @@ pub fn return_time(runs: &[Run]) -> (String, Value) {
         );
         rows.push(json!({ "run": r.spec.label, "from_onset_s": opt(o.return40_from_onset), "from_peak_s": opt(o.return40_from_peak), "thesis_s": THESIS_RETURN_TIME.0 }));
     }
-    md.push_str("\nThe COM is the horizontal excursion of the whole-body centre of mass of the moving segments from its upright position; the clock starts at push onset and, alternatively, at the COM's peak (E69). The push is 72 N for 100 ms at the centre of mass through its Jacobian (E45, E58's physical reading), the feedback suspended while it acts (E59), the controller the split LQR law with the thesis's weights (E39) on our patient model (E66).\n\n");
+    let mut pushes: Vec<String> = runs
+        .iter()
+        .map(|r| {
+            r.spec
+                .push
+                .as_ref()
+                .map_or_else(|| "no push".into(), describe_push)
+        })
+        .collect();
+    pushes.dedup();
+    let patient = model
+        .patient
+        .as_ref()
+        .map(|p| format!(" for patient `{}`", p.name))
+        .unwrap_or_default();
+    let _ = write!(
+        md,
+        "\nThe COM is the horizontal excursion of the whole-body centre of mass of the moving segments from its upright position; the clock starts at push onset and, alternatively, at the COM's peak (E69). The push: {}; the feedback suspended while it acts and {} s after (E59); the controller the split LQR law with the weights of the `control:` section of model `{}`{patient} (E39, E66).\n\n",
+        pushes.join("; "),
+        number(balance.reaction_delay),
+        model.name
+    );
     (md, Value::Array(rows))
 }
 
@@ -420,11 +462,11 @@ pub fn saturation_thresholds(runs: &[Run]) -> (String, Value) {
 }
 
 /// The reports a balance scenario asks for, as Markdown and JSON.
-pub fn reports(balance: &Balance, runs: &[Run], joints: &[&str]) -> (String, Value) {
+pub fn reports(balance: &Balance, runs: &[Run], joints: &[&str], model: &Model) -> (String, Value) {
     let mut md = String::new();
     let mut value = serde_json::Map::new();
     if balance.return_time {
-        let (m, v) = return_time(runs);
+        let (m, v) = return_time(runs, balance, model);
         md.push_str(&m);
         value.insert("return_time".into(), v);
     }

@@ -1,7 +1,6 @@
 //! A scenario's sweep expanded into runs (every combination of each family's axes), run
-//! in parallel with rayon, with a progress line on a terminal.
+//! in parallel with rayon, telling a caller's [`Progress`] callback after each run.
 
-use std::io::IsTerminal;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use exodyn_codegen::description::{Balance, Scenario, Sweep};
@@ -122,37 +121,31 @@ fn family_specs(balance: &Balance, family: &str, sweep: &Sweep) -> Vec<RunSpec> 
     out
 }
 
-/// Runs every spec on plant `P`, in parallel, in spec order.
+/// Told of a sweep's progress after each run finishes, from the thread that ran it: the
+/// runs done so far and the total. The library never draws; the command line does.
+pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+
+/// Runs every spec on plant `P`, in parallel, in spec order, telling `progress` (if any)
+/// after each run.
 pub fn run_all<P: BalancePlant<N>, const N: usize>(
     nominal: &P,
     scenario: &Scenario,
     balance: &Balance,
     specs: &[RunSpec],
     support: Support,
-    progress: bool,
+    progress: Option<Progress>,
 ) -> Vec<Run> {
     let done = AtomicUsize::new(0);
-    let show = progress && std::io::stderr().is_terminal() && specs.len() > 1;
     let total = specs.len();
-    let runs: Vec<Run> = specs
+    specs
         .par_iter()
         .map(|spec| {
             let run = balance::run::<P, N>(nominal, scenario, balance, spec, support);
             let k = done.fetch_add(1, Ordering::Relaxed) + 1;
-            if show {
-                let width = 30;
-                let filled = width * k / total.max(1);
-                eprint!(
-                    "\r[{}{}] {k}/{total} runs",
-                    "#".repeat(filled),
-                    " ".repeat(width - filled)
-                );
-                if k == total {
-                    eprintln!();
-                }
+            if let Some(tell) = progress {
+                tell(k, total);
             }
             run
         })
-        .collect();
-    runs
+        .collect()
 }

@@ -19,7 +19,7 @@ fn load(name: &str) -> LoadedScenario {
 }
 
 fn runs(name: &str) -> Vec<Run> {
-    exodyn_sim::simulate(&load(name), false)
+    exodyn_sim::simulate(&load(name), None)
         .unwrap_or_else(|e| panic!("{name}: {e}"))
         .0
 }
@@ -299,7 +299,7 @@ fn sc09_with(edit: impl Fn(&str) -> String) -> Run {
         path.parent().expect("a folder"),
     )
     .unwrap_or_else(|d| panic!("{d}"));
-    let (mut runs, _) = exodyn_sim::simulate(&loaded, false).expect("compiled");
+    let (mut runs, _) = exodyn_sim::simulate(&loaded, None).expect("compiled");
     runs.remove(0)
 }
 
@@ -385,8 +385,17 @@ fn the_inertia_push_accelerates_the_ankle_alone() {
 
 #[test]
 fn runs_are_deterministic_across_threads() {
-    let a = runs("cass_sc10_plant_variation");
-    let b = runs("cass_sc10_plant_variation");
+    // The sweep's runs on one thread and on three: the same runs, sample for sample.
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool")
+            .install(|| runs("cass_sc10_plant_variation"))
+    };
+    let (a, b) = (on(1), on(3));
+    assert!(!a.is_empty());
+    assert_eq!(a.len(), b.len());
     for (x, y) in a.iter().zip(&b) {
         assert_eq!(x.spec, y.spec);
         assert_eq!(x.samples, y.samples);

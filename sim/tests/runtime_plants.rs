@@ -14,8 +14,8 @@ fn sc09_on_the_run_time_plant_follows_the_compiled_plant() {
         .join("../descriptions/scenarios/cass_sc09_ideal_push.yaml");
     let loaded = description::load_scenario(&path).unwrap_or_else(|d| panic!("{d}"));
     let compiled = exodyn_generated::cass5_balance_plant::Model::<f64>::default();
-    let (reference, _) = exodyn_sim::simulate_on(&loaded, &compiled, false).expect("compiled");
-    let (runs, _) = exodyn_sim::simulate(&loaded, false).expect("run time");
+    let (reference, _) = exodyn_sim::simulate_on(&loaded, &compiled, None).expect("compiled");
+    let (runs, _) = exodyn_sim::simulate(&loaded, None).expect("run time");
     assert_eq!(runs.len(), reference.len());
     let mut compared = 0usize;
     let mut worst = 0.0f64;

@@ -4,6 +4,7 @@
 //! - [`families`]: expression families that `build.rs` compiles and the tests evaluate
 //!   again with the interpreter.
 //! - [`compiled`]: the code emitted for them.
+#![forbid(unsafe_code)]
 
 pub mod families;
 

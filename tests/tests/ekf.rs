@@ -229,8 +229,8 @@ fn batch_and_sequential_updates_agree_with_the_textbook_filter_over_a_long_run()
     let all = [true; 3];
     let (mut worst_dense, mut worst_seq) = (0.0f64, 0.0f64);
     for (u, z) in trajectory(20_000, SIGMA, 7) {
-        batch.predict(&m, &u);
-        sequential.predict(&m, &u);
+        assert!(batch.predict(&m, &u));
+        assert!(sequential.predict(&m, &u));
         dense.predict(&m, &u);
         batch.update_batch(&m, &z, &u, &all);
         sequential.update_sequential(&m, &z, &u, &all);
@@ -266,7 +266,7 @@ fn masks_non_finite_measurements_and_the_gate_leave_the_state_alone() {
     let (mut e, mut dense) = filters();
     for (k, (u, z)) in data.iter().enumerate() {
         let gap = (1000..2000).contains(&k);
-        e.predict(&m, u);
+        assert!(e.predict(&m, u));
         dense.predict(&m, u);
         e.update_batch(&m, z, u, &[true, !gap, true]);
         dense.update(&m, z, if gap { &[0, 2] } else { &[0, 1, 2] });
@@ -279,8 +279,8 @@ fn masks_non_finite_measurements_and_the_gate_leave_the_state_alone() {
     let (mut a, _) = filters();
     let (mut b, _) = filters();
     for (k, (u, z)) in data.iter().enumerate() {
-        a.predict(&m, u);
-        b.predict(&m, u);
+        assert!(a.predict(&m, u));
+        assert!(b.predict(&m, u));
         let mut bad = *z;
         if k % 10 == 0 {
             bad[2] = f64::NAN;
@@ -297,7 +297,7 @@ fn masks_non_finite_measurements_and_the_gate_leave_the_state_alone() {
         e.set_gate(Some(if batch { 16.27 } else { 10.83 })); // χ² 0.999 quantiles, 3 and 1 dof
         let mut before = [0.0; 2];
         for (k, (u, z)) in data.iter().enumerate() {
-            e.predict(&m, u);
+            assert!(e.predict(&m, u));
             let mut z = *z;
             if k == 2500 {
                 z[0] += 100.0 * SIGMA[0];
@@ -329,7 +329,7 @@ fn a_covariance_that_stops_being_positive_definite_is_reset() {
     let mut e =
         Ekf::<f64, 2, 3>::diagonal([0.5, 0.1], [0.1, 0.1], [-0.5, -0.5], SIGMA.map(|s| s * s));
     for (u, z) in trajectory(50, SIGMA, 3) {
-        e.predict(&m, &u);
+        let _ = e.predict(&m, &u);
         e.update_batch(&m, &z, &u, &[true; 3]);
         assert!(nalgebra::Cholesky::new(e.covariance()).is_some());
     }
@@ -340,6 +340,48 @@ fn a_covariance_that_stops_being_positive_definite_is_reset() {
     assert!(!e.predict(&m, &[f64::NAN]));
     assert_eq!(e.state(), before);
     assert_eq!(e.stats().failed_predictions, 1);
+}
+
+/// One state measured twice by sensors so precise that, with a vague `P₀`, the
+/// innovation covariance `S = P₀ [1 1; 1 1] + R` is singular in `f32` (`1000 + 1e-12`
+/// rounds to `1000`) and merely ill-conditioned in `f64`.
+struct TwiceMeasured<T>(std::marker::PhantomData<T>);
+
+impl<T: Scalar> EkfModel<1, 2, 0> for TwiceMeasured<T> {
+    type Real = T;
+    fn f(&self, x: &[T; 1], _: &[T; 0]) -> [T; 1] {
+        *x
+    }
+    fn f_jacobian(&self, _: &[T; 1], _: &[T; 0]) -> [[T; 1]; 1] {
+        [[T::lit(1.0)]]
+    }
+    fn h(&self, x: &[T; 1], _: &[T; 0]) -> [T; 2] {
+        [x[0], x[0]]
+    }
+    fn h_jacobian(&self, _: &[T; 1], _: &[T; 0]) -> [[T; 1]; 2] {
+        [[T::lit(1.0)], [T::lit(1.0)]]
+    }
+}
+
+#[test]
+fn an_innovation_covariance_that_cannot_be_factorised_is_named_as_such() {
+    let m32 = TwiceMeasured::<f32>(std::marker::PhantomData);
+    let mut e32 = Ekf::<f32, 1, 2>::diagonal([0.0], [1000.0], [0.0], [1e-12, 1e-12]);
+    let report = e32.update_batch(&m32, &[0.5, 0.5], &[], &[true; 2]);
+    assert_eq!(report.used, [false; 2]);
+    assert_eq!(e32.state(), [0.0], "a refused update changes nothing");
+    let s = e32.stats();
+    assert_eq!(s.ill_conditioned, [1, 1]);
+    assert_eq!(s.non_finite, [0, 0], "the measurements were finite");
+    // The same update in f64 factorises and is used.
+    let m64 = TwiceMeasured::<f64>(std::marker::PhantomData);
+    let mut e64 = Ekf::<f64, 1, 2>::diagonal([0.0], [1000.0], [0.0], [1e-12, 1e-12]);
+    assert_eq!(
+        e64.update_batch(&m64, &[0.5, 0.5], &[], &[true; 2]).used,
+        [true; 2]
+    );
+    assert!((e64.state()[0] - 0.5).abs() < 1e-9);
+    assert_eq!(e64.stats().ill_conditioned, [0, 0]);
 }
 
 /// A constant-velocity target with white acceleration, position measured: linear and
@@ -385,7 +427,7 @@ fn the_filter_is_consistent_on_a_linear_gaussian_system() {
         for _ in 0..steps {
             x = nalgebra::Vector2::new(x[0] + dt * x[1], x[1]) + g * (sa * rng.normal());
             let z = [x[0] + sr * rng.normal()];
-            e.predict(&ConstantVelocity, &[]);
+            assert!(e.predict(&ConstantVelocity, &[]));
             e.update_batch(&ConstantVelocity, &z, &[], &[true]);
             let err = x - nalgebra::Vector2::from(e.state());
             nees_sum += err.dot(&(e.covariance().try_inverse().unwrap() * err));
@@ -418,8 +460,8 @@ fn f32_tracks_f64() {
     );
     let mut worst = 0.0f64;
     for (u, z) in trajectory(5000, SIGMA, 5) {
-        e64.predict(&m64, &u);
-        e32.predict(&m32, &[u[0] as f32]);
+        assert!(e64.predict(&m64, &u));
+        assert!(e32.predict(&m32, &[u[0] as f32]));
         e64.update_sequential(&m64, &z, &u, &[true; 3]);
         e32.update_sequential(&m32, &z.map(|v| v as f32), &[u[0] as f32], &[true; 3]);
         for i in 0..2 {
@@ -427,5 +469,4 @@ fn f32_tracks_f64() {
         }
     }
     assert!(worst < 1e-3, "f32 departs by {worst} rad");
-    let _ = <f32 as Real>::zero();
 }

@@ -226,7 +226,7 @@ fn run<T: Scalar, S: EkfModel<7, 9, 6, Real = T>>(model: &S, steps: usize) -> Ve
         let z = truth_model.h(&x, &u);
         let z: [T; 9] = core::array::from_fn(|j| T::lit(z[j] + sigma[j] * rng.normal()));
         let u_t = u.map(T::lit);
-        e.predict(model, &u_t);
+        assert!(e.predict(model, &u_t));
         e.update_sequential(model, &z, &u_t, &[true; 9]);
         out.push(e.state().map(|v| v.to_f64()));
     }
@@ -371,8 +371,8 @@ where
             z[1] = f64::NAN;
         }
         let mask = [k % 7 != 0, k % 5 != 0, true, k % 3 != 0];
-        a.predict(a_model, &u);
-        b.predict(b_model, &u);
+        assert!(a.predict(a_model, &u));
+        assert!(b.predict(b_model, &u));
         let ra = a.update_sequential(a_model, &z, &u, &mask);
         let rb = b.update_sequential(b_model, &order.map(|j| z[j]), &u, &order.map(|j| mask[j]));
         for (kb, &ka) in order.iter().enumerate() {
@@ -419,10 +419,10 @@ fn a_chain_across_other_measurements_is_the_sequential_update_in_chain_order() {
     // Unchained, the shuffled filter takes 1 before 2 and 3: other gate decisions.
     let shuffled = Shuffled::<false>;
     let mut e = Ekf::<f64, 2, 4>::diagonal([0.0, 0.0], [1.0, 1.0], [1e-6, 1e-4], [0.01; 4]);
-    e.predict(&shuffled, &[0.0]);
+    assert!(e.predict(&shuffled, &[0.0]));
     let r = e.update_sequential(&shuffled, &[0.0, 1.0, 0.0, 0.0], &[0.0], &[true; 4]);
     let mut c = Ekf::<f64, 2, 4>::diagonal([0.0, 0.0], [1.0, 1.0], [1e-6, 1e-4], [0.01; 4]);
-    c.predict(&Shuffled::<true>, &[0.0]);
+    assert!(c.predict(&Shuffled::<true>, &[0.0]));
     let rc = c.update_sequential(&Shuffled::<true>, &[0.0, 1.0, 0.0, 0.0], &[0.0], &[true; 4]);
     assert!(
         (r.nis[1] - rc.nis[1]).abs() > 1e-3,
@@ -443,7 +443,7 @@ fn malformed_chains_take_every_measurement_once() {
     });
     let mut e = Ekf::<f64, 2, 4>::diagonal([0.0, 0.0], [1.0, 1.0], [1e-6, 1e-4], [0.01; 4]);
     for _ in 0..10 {
-        e.predict(&loopy, &[0.0]);
+        assert!(e.predict(&loopy, &[0.0]));
         e.update_sequential(&loopy, &[0.1, 0.6, -0.1, 0.0], &[0.0], &[true; 4]);
     }
     assert_eq!(e.stats().used, [10; 4]);

@@ -233,7 +233,7 @@ fn random_models_match_newton_kleinman() {
 }
 
 /// The generated constants are the design's, bit for bit, and so are `exodyn lqr`'s JSON
-/// (the command prints `control::report::json`).
+/// (the command prints `exodyn_cli::commands::lqr::json`).
 #[test]
 fn generated_gains_are_the_designed_ones() {
     use exodyn_generated::cass5_fixed::lqr;
@@ -253,7 +253,8 @@ fn generated_gains_are_the_designed_ones() {
     }
     const { assert!(lqr::RICCATI_RESIDUAL < 1e-9) };
     assert_eq!(lqr::JOINTS, exodyn_generated::cass5_fixed::JOINT_NAMES);
-    let json: serde_json::Value = serde_json::from_str(&control::report::json(&design)).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&exodyn_cli::commands::lqr::json(&design)).unwrap();
     for i in 0..5 {
         for j in 0..10 {
             assert_eq!(json["K"][i][j].as_f64(), Some(lqr::K[i][j]));
@@ -294,7 +295,7 @@ fn thesis_weights_mirror_the_unstable_modes() {
             assert!((c / o - 1.0).abs() < 0.01, "{path}: {open:?} vs {closed:?}");
         }
         let json: serde_json::Value =
-            serde_json::from_str(&control::report::json(&design)).unwrap();
+            serde_json::from_str(&exodyn_cli::commands::lqr::json(&design)).unwrap();
         assert_eq!(
             json["open_loop_eigenvalues"]["re"]
                 .as_array()

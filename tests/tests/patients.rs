@@ -4,9 +4,9 @@
 
 use std::path::Path;
 
+use exodyn_cli::commands::anthropometry as report;
 use exodyn_codegen::description::{self, Loaded};
 use exodyn_codegen::generate::{generate, Options};
-use exodyn_codegen::report;
 
 /// Shipped patients, workspace-relative.
 const PATIENTS: [&str; 4] = [

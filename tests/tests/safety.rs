@@ -305,7 +305,7 @@ impl Pdrama<f64> {
             filter: pdrama_filter(),
             step: |filter, z, u| {
                 let system = pdrama::System::<f64>::new();
-                filter.predict(&system, u);
+                let _ = filter.predict(&system, u);
                 filter.update_batch(&system, z, u, &[true; 9]);
                 let x = filter.state();
                 [x[5], x[6]]

@@ -1,7 +1,7 @@
 //! Reviewed snapshots: the two-link pendulum's equations and generated code, and the
 //! texts of API misuse errors. Review changes with `cargo insta review`.
 
-use exodyn_codegen::demo::TwoLinkPendulum;
+use exodyn_cli::commands::demo::TwoLinkPendulum;
 use exodyn_codegen::emit::{Function, Input, RustFile};
 use exodyn_codegen::symbolic::{Bindings, EvalOptions, Graph, Quantity, SymbolKind};
 

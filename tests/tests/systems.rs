@@ -306,7 +306,7 @@ fn the_pdrama_filter_recovers_a_known_robot_force() {
         let z: [f64; 9] = std::array::from_fn(|j| z_true[j] + sigma[j] * rng.normal());
         let u_noisy: [f64; 6] =
             std::array::from_fn(|j| u[j] + [2.0, 2.0, 2.0, 2.0, 0.5, 0.5][j] * rng.normal());
-        e.predict(&m, &u_noisy);
+        assert!(e.predict(&m, &u_noisy));
         e.update_batch(&m, &z, &u_noisy, &[true; 9]);
         last = e.state();
     }
@@ -356,7 +356,7 @@ fn the_pdrama_filter_is_consistent_with_its_own_noise_model() {
             x = std::array::from_fn(|i| next[i] + q[i].sqrt() * rng.normal());
             let h = m.h(&x, &u);
             let z: [f64; 9] = std::array::from_fn(|j| h[j] + r[j].sqrt() * rng.normal());
-            e.predict(&m, &u);
+            assert!(e.predict(&m, &u));
             e.update_batch(&m, &z, &u, &[true; 9]);
             let err =
                 nalgebra::SVector::<f64, 7>::from(x) - nalgebra::SVector::<f64, 7>::from(e.state());

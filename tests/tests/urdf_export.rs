@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
+use exodyn_cli::commands::urdf::to_urdf;
 use exodyn_codegen::description::{self, JointKind, Pose};
-use exodyn_codegen::urdf::to_urdf;
 
 fn check_round_trip(path: &str) {
     let model = description::load(Path::new(&format!("../{path}")), None)

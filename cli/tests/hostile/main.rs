@@ -67,6 +67,16 @@ links:
 ";
 
 /// The repository root, the working directory of every run unless a case says otherwise.
+/// A case that cannot run because this machine lacks a tool (`mkfifo`, `mknod`,
+/// `ulimit -v`, `/dev/full`): skipped with a note on a developer's machine, a failure
+/// where `CI` is set, so that CI never passes on a case it did not run.
+fn missing_tool(what: &str) {
+    if std::env::var_os("CI").is_some() {
+        panic!("{what}, and CI is set: this case must run in CI");
+    }
+    eprintln!("skipped: {what}");
+}
+
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .parent()

@@ -546,7 +546,7 @@ fn urdf_out_is_a_device_node() {
         .args(["c", "1", "3"])
         .status();
     if !made.is_ok_and(|s| s.success()) {
-        eprintln!("skipped: mknod is not available");
+        missing_tool("mknod is not available");
         return;
     }
     let r = ex(&[
@@ -574,7 +574,7 @@ fn chain_out_is_a_device_node() {
         .args(["c", "1", "3"])
         .status();
     if !made.is_ok_and(|s| s.success()) {
-        eprintln!("skipped: mknod is not available");
+        missing_tool("mknod is not available");
         return;
     }
     let r = ex(&[
@@ -599,7 +599,7 @@ fn urdf_out_is_a_fifo() {
     let dir = scratch("urdf_fifo");
     let out = dir.join("m.urdf");
     if !mkfifo(&out) {
-        eprintln!("skipped: mkfifo is not available");
+        missing_tool("mkfifo is not available");
         return;
     }
     let r = run_for(

@@ -545,7 +545,7 @@ fn model_path_is_a_fifo_with_a_writer() {
     let dir = scratch("fifo_writer");
     let fifo = dir.join("m.yaml");
     if !mkfifo(&fifo) {
-        eprintln!("skipped: mkfifo is not available");
+        missing_tool("mkfifo is not available");
         return;
     }
     let f = fifo.clone();
@@ -566,7 +566,7 @@ fn model_path_is_a_fifo_without_a_writer() {
     let dir = scratch("fifo_no_writer");
     let fifo = dir.join("m.yaml");
     if !mkfifo(&fifo) {
-        eprintln!("skipped: mkfifo is not available");
+        missing_tool("mkfifo is not available");
         return;
     }
     let r = run_for(
@@ -605,7 +605,7 @@ pub(crate) fn mkfifo(path: &Path) -> bool {
 fn model_path_is_dev_zero() {
     let r = run(limited(None, Some(1 << 20), ["check", "/dev/zero"]));
     if r.code() == Some(99) {
-        eprintln!("skipped: ulimit -v is not available");
+        missing_tool("ulimit -v is not available");
         return;
     }
     fails(&r, 2);
@@ -619,7 +619,7 @@ fn patient_path_is_dev_zero() {
         ["check", CASS5, "--patient", "/dev/zero"],
     ));
     if r.code() == Some(99) {
-        eprintln!("skipped: ulimit -v is not available");
+        missing_tool("ulimit -v is not available");
         return;
     }
     fails(&r, 2);
@@ -633,7 +633,7 @@ fn states_path_is_dev_zero() {
         ["eval", PENDULUM, "--states", "/dev/zero"],
     ));
     if r.code() == Some(99) {
-        eprintln!("skipped: ulimit -v is not available");
+        missing_tool("ulimit -v is not available");
         return;
     }
     fails(&r, 2);

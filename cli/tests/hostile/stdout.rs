@@ -49,7 +49,7 @@ pub(crate) fn full_stdout<S: AsRef<OsStr>>(args: &[S]) {
     let mut cmd = exodyn(args);
     let full = std::fs::OpenOptions::new().write(true).open("/dev/full");
     let Ok(full) = full else {
-        eprintln!("skipped: no /dev/full");
+        missing_tool("no /dev/full");
         return;
     };
     cmd.stdout(full).stderr(Stdio::piped());
@@ -162,7 +162,7 @@ fn full_stdout_chain() {
 fn full_stderr_keeps_the_status() {
     let mut cmd = exodyn(["check", "cli/tests/hostile/schema/negative_mass.yaml"]);
     let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
-        eprintln!("skipped: no /dev/full");
+        missing_tool("no /dev/full");
         return;
     };
     cmd.stdout(Stdio::null()).stderr(full);

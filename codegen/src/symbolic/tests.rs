@@ -204,7 +204,8 @@ fn derivatives_by_rule() {
     }
     let e = parse(&mut g, "(* x y)");
     assert_eq!(g.derivative(e, e), Err(SymbolicError::NotASymbol { id: e }));
-    let _ = y;
+    let dy = g.derivative(e, y).unwrap();
+    assert_eq!(g.to_infix(dy), "x", "d/dy (* x y)");
 }
 
 #[test]

@@ -17,6 +17,7 @@
 //! `check OUTPUT [--profile PROFILE_OUTPUT --trace TRACE --disasm DISASM]`; exit status 1
 //! on a failed check, 2 on unusable input.
 #![cfg_attr(target_os = "none", no_std, no_main)]
+#![forbid(unsafe_code)]
 
 #[cfg(target_os = "none")]
 #[panic_handler]

@@ -156,8 +156,13 @@ pub struct EkfStats<const M: usize> {
     pub used: [u32; M],
     /// Measurements masked out by the caller, per measurement.
     pub masked: [u32; M],
-    /// Non-finite measurements refused, per measurement.
+    /// Non-finite measurements refused, per measurement (the value, or its innovation).
     pub non_finite: [u32; M],
+    /// Measurements refused because their innovation covariance could not be factorised
+    /// in this precision (not positive, or too ill-conditioned: an `f32` batch update on
+    /// a first step with a large `P₀`), per measurement; in a batch update every
+    /// unmasked measurement of the refused set.
+    pub ill_conditioned: [u32; M],
     /// Measurements refused by the gate, per measurement (in a batch update every
     /// unmasked measurement of a refused set).
     pub gated: [u32; M],
@@ -238,6 +243,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
                 used: [0; M],
                 masked: [0; M],
                 non_finite: [0; M],
+                ill_conditioned: [0; M],
                 gated: [0; M],
                 recoveries: 0,
             },
@@ -280,6 +286,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     }
 
     /// Replaces the state estimate (a finite one; returns whether it was taken).
+    #[must_use = "a non-finite state is refused"]
     pub fn set_state(&mut self, x: [T; N]) -> bool {
         let v = Vector::from(x);
         if all_finite(&v) {
@@ -341,6 +348,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
     ///
     /// The predicted covariance is checked for positive definiteness (and reset if it
     /// is not) by the next measurement update, before it computes a gain.
+    #[must_use = "a time update can be refused (a non-finite f or F)"]
     pub fn predict<S, const U: usize>(&mut self, model: &S, u: &[T; U]) -> bool
     where
         S: EkfModel<N, M, U, Real = T>,
@@ -461,7 +469,11 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
                 let r = self.r_diagonal[j];
                 let s = hph + r;
                 let nu = z[j] - hx[j] - hdx;
-                if !(Real::is_finite(s) && s > zero && Real::is_finite(nu)) {
+                if !(Real::is_finite(s) && s > zero) {
+                    self.stats.ill_conditioned[j] = self.stats.ill_conditioned[j].saturating_add(1);
+                    continue;
+                }
+                if !Real::is_finite(nu) {
                     self.stats.non_finite[j] = self.stats.non_finite[j].saturating_add(1);
                     continue;
                 }
@@ -534,7 +546,7 @@ impl<T: Scalar, const N: usize, const M: usize> Ekf<T, N, M> {
         let hp = h * p;
         let s = hp * h.transpose() + r;
         let Some(chol) = Ldlt::new(&s) else {
-            Self::count(&mut self.stats.non_finite, &ok);
+            Self::count(&mut self.stats.ill_conditioned, &ok);
             return report;
         };
         let s_inv_nu = chol.solve_vector(&nu);

@@ -426,7 +426,8 @@ where
                 Ekf::diagonal(sensed.truth, [st.p0; 7], st.q, r)
             });
             if k > 0 {
-                f.predict(filter, &last_u);
+                // A refused time update keeps the estimate; the stats count it.
+                let _ = f.predict(filter, &last_u);
             }
             let report = f.update_batch(filter, &z, &u, &[true; 9]);
             nis = report.nis[0];
@@ -500,7 +501,12 @@ where
     }
     let refused = ekf.as_ref().map_or(0, |f| {
         let s = f.stats();
-        s.non_finite.iter().chain(&s.gated).sum::<u32>() + s.failed_predictions
+        s.non_finite
+            .iter()
+            .chain(&s.gated)
+            .chain(&s.ill_conditioned)
+            .sum::<u32>()
+            + s.failed_predictions
     });
     let height = |q: &[f64; 3]| body.shoulders(q, &[0.0; 3], &[0.0; 3]).p.1;
     let rise_height = height(&st.standing) - height(&st.seated);

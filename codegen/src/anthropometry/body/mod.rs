@@ -521,16 +521,8 @@ const FALLBACK_ROW: Row = Row {
     defining_length: DefiningLength::Endpoints,
 };
 
-/// A number to four decimals without trailing zeros, for messages and reports.
-pub(crate) fn fmt(x: f64) -> String {
-    let s = format!("{x:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
-    } else {
-        s.to_string()
-    }
-}
+/// A number for messages and reports ([`crate::text::number`]).
+pub(crate) use crate::text::number as fmt;
 
 #[cfg(test)]
 mod tests;

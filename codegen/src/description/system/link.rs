@@ -162,16 +162,21 @@ mod tests {
         assert!(sh > 0.0 && sh < 0.5, "{sh}");
         let total: f64 = m.links.iter().map(|l| l.inertial.mass).sum();
         assert_eq!(resolve(m, "total_mass").unwrap().1, total);
-        for bad in [
-            "hat",
-            "hat.massive",
-            "hat.com.w",
-            "hat.inertia.yx",
-            "head.mass",
-            "nose.from_com.x",
-            "a.b.c.d",
+        // Each wrong reference fails for its own reason.
+        for (bad, why) in [
+            (
+                "hat",
+                "expected a number, `total_mass` or `<link or frame>.<quantity>`",
+            ),
+            ("hat.massive", "`massive` is not a quantity of a link"),
+            ("hat.com.w", "`w` is not a component: expected x, y or z"),
+            ("hat.inertia.yx", "`yx` is not an inertia component"),
+            ("head.mass", "`head` is not a link of"),
+            ("nose.from_com.x", "`nose` is neither a link nor a frame of"),
+            ("a.b.c.d", "`a` is not a link of"),
         ] {
-            assert!(resolve(m, bad).is_err(), "{bad}");
+            let e = resolve(m, bad).unwrap_err();
+            assert!(e.contains(why), "{bad}: {e}");
         }
     }
 }

@@ -6,8 +6,8 @@
 //! angle of link 1 from the x axis, `q1` that of link 2 relative to link 1. Link `i` has
 //! mass `m{i}` with its centre of mass `l{i}c` along the link; link 1 is `l1` long.
 
-use crate::emit::{EmitError, Function, Input, RustFile};
-use crate::symbolic::{Graph, Id, Quantity, SymbolKind, SymbolicError};
+use exodyn_codegen::emit::{EmitError, Function, Input, RustFile};
+use exodyn_codegen::symbolic::{Graph, Id, Quantity, SymbolKind, SymbolicError};
 
 /// Standard gravity used by the example (m/s²).
 pub const GRAVITY: f64 = 9.81;
@@ -157,7 +157,7 @@ impl TwoLinkPendulum {
 #[cfg(test)]
 mod tests {
     use super::TwoLinkPendulum;
-    use crate::symbolic::{Bindings, EvalOptions};
+    use exodyn_codegen::symbolic::{Bindings, EvalOptions};
 
     #[test]
     fn gravity_matches_the_textbook_formula() {

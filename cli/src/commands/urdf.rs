@@ -7,7 +7,7 @@
 
 use std::fmt::Write;
 
-use crate::description::{JointKind, Model, Pose};
+use exodyn_codegen::description::{JointKind, Model, Pose};
 
 /// Roll, pitch and yaw of a rotation in URDF's convention `R = Rz(yaw) Ry(pitch) Rx(roll)`.
 pub fn rpy(pose: &Pose) -> [f64; 3] {
@@ -39,7 +39,7 @@ pub fn to_urdf(model: &Model) -> String {
     let _ = writeln!(
         out,
         "<!-- exported by exodyn-codegen {} from {} -->",
-        crate::emit::GENERATOR_VERSION,
+        exodyn_codegen::emit::GENERATOR_VERSION,
         comment_text(&model.source)
     );
     let _ = writeln!(out, "<robot name=\"{}\">", escape(&model.name));
@@ -106,7 +106,7 @@ pub fn to_urdf(model: &Model) -> String {
 /// Text safe inside an XML comment: one line (control characters escaped), and no `--`
 /// (XML 1.0, §2.5 forbids it in comments), written `-\u{2010}` instead.
 fn comment_text(s: &str) -> String {
-    let mut out = crate::text::one_line(s).into_owned();
+    let mut out = exodyn_codegen::text::one_line(s).into_owned();
     while out.contains("--") {
         out = out.replace("--", "-\u{2010}");
     }
@@ -119,7 +119,7 @@ fn comment_text(s: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::rpy;
-    use crate::description::Pose;
+    use exodyn_codegen::description::Pose;
 
     #[test]
     fn rpy_inverts_the_urdf_convention() {

@@ -4,9 +4,9 @@
 
 use serde_json::{json, Value};
 
-use crate::anthropometry::body::fmt;
-use crate::anthropometry::{Body, Method, Segment};
-use crate::description::{Anthropometry, Loaded, Side};
+use exodyn_codegen::anthropometry::{Body, Method, Segment};
+use exodyn_codegen::description::{Anthropometry, Loaded, Side};
+use exodyn_codegen::text::number as fmt;
 
 /// The whole body (head, trunk, both arms and legs) by each method: `(method, mass)`.
 fn whole_body(body: &Body) -> Vec<(Method, f64)> {
@@ -32,7 +32,7 @@ pub fn table(loaded: &Loaded) -> Option<String> {
         "model {} for patient {} ({}): {}, {} m, {} kg; table {}\n\n",
         loaded.model.name,
         p.name,
-        crate::text::one_line(&a.patient.source),
+        exodyn_codegen::text::one_line(&a.patient.source),
         p.sex.as_str(),
         fmt(p.height),
         fmt(p.mass),
