@@ -20,13 +20,13 @@ fn step(c: &mut Criterion) {
     let mut f32_filter = pdrama_filter::<f32>();
     g.bench_function("batch_f64", |b| {
         b.iter(|| {
-            f64_filter.predict(&system64, black_box(&u));
+            black_box(f64_filter.predict(&system64, black_box(&u)));
             f64_filter.update_batch(&system64, black_box(&z), &u, &[true; 9])
         })
     });
     g.bench_function("batch_f32", |b| {
         b.iter(|| {
-            f32_filter.predict(&system32, black_box(&u32));
+            black_box(f32_filter.predict(&system32, black_box(&u32)));
             f32_filter.update_batch(&system32, black_box(&z32), &u32, &[true; 9])
         })
     });
@@ -34,13 +34,13 @@ fn step(c: &mut Criterion) {
     let mut seq32 = pdrama_filter::<f32>();
     g.bench_function("sequential_f64", |b| {
         b.iter(|| {
-            seq64.predict(&system64, black_box(&u));
+            black_box(seq64.predict(&system64, black_box(&u)));
             seq64.update_sequential(&system64, black_box(&z), &u, &[true; 9])
         })
     });
     g.bench_function("sequential_f32", |b| {
         b.iter(|| {
-            seq32.predict(&system32, black_box(&u32));
+            black_box(seq32.predict(&system32, black_box(&u32)));
             seq32.update_sequential(&system32, black_box(&z32), &u32, &[true; 9])
         })
     });

@@ -590,7 +590,8 @@ mod image {
         let system = exodyn_generated::pdrama::System::<f32>::new();
         let z: [f32; 9] = core::array::from_fn(|i| ch[i]);
         let u: [f32; 6] = core::array::from_fn(|i| ch[9 + i]);
-        filter.predict(&system, &u);
+        // A refused time update keeps the estimate; the filter's stats count it.
+        let _ = filter.predict(&system, &u);
         filter.update_batch(&system, &z, &u, &[true; 9]);
         let x = filter.state();
         [x[5], x[6]]
