@@ -30,7 +30,8 @@ fn states() -> String {
 }
 
 fn eval(c: &mut Criterion) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../descriptions/models/two_link_pendulum.yaml");
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../descriptions/models/two_link_pendulum.yaml");
     let model = exodyn_codegen::load(&path, None)
         .unwrap_or_else(|d| panic!("{d}"))
         .model;
@@ -42,13 +43,23 @@ fn eval(c: &mut Criterion) {
     });
     let evaluator = Evaluator::new(&model).expect("compiles");
     g.bench_function("check", |b| {
-        b.iter(|| black_box(evaluator.check("states.json", input.as_bytes()).expect("valid")))
+        b.iter(|| {
+            black_box(
+                evaluator
+                    .check("states.json", input.as_bytes())
+                    .expect("valid"),
+            )
+        })
     });
     let mut out = Vec::with_capacity(64 << 20);
     g.bench_function("write", |b| {
         b.iter(|| {
             out.clear();
-            black_box(evaluator.write("states.json", input.as_bytes(), &mut out).expect("valid"))
+            black_box(
+                evaluator
+                    .write("states.json", input.as_bytes(), &mut out)
+                    .expect("valid"),
+            )
         })
     });
     // What `exodyn eval` does: prepare, check, write.
@@ -57,7 +68,10 @@ fn eval(c: &mut Criterion) {
             let e = Evaluator::new(&model).expect("compiles");
             e.check("states.json", input.as_bytes()).expect("valid");
             out.clear();
-            black_box(e.write("states.json", input.as_bytes(), &mut out).expect("valid"))
+            black_box(
+                e.write("states.json", input.as_bytes(), &mut out)
+                    .expect("valid"),
+            )
         })
     });
     g.finish();

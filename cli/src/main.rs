@@ -635,6 +635,10 @@ fn write_or_print(
 /// streamed whatever their size.
 const MAX_PIPED_STATES: u64 = 256 * 1024 * 1024;
 
+/// Largest `exodyn eval` output built in memory before it is written (100 000 states of a
+/// two-link model make 82 MB); larger outputs take two passes in constant memory.
+const MAX_EVAL_OUTPUT_IN_MEMORY: usize = 512 * 1024 * 1024;
+
 fn eval(a: &ModelArgs, states: &Path, out: &mut Out) -> Result<(), Failure> {
     let model = load(a)?.model;
     let label = states.display().to_string();
@@ -675,6 +679,13 @@ fn eval(a: &ModelArgs, states: &Path, out: &mut Out) -> Result<(), Failure> {
     // First pass: evaluate everything and discard it, so that bad input (malformed, or
     // a state where the dynamics are not finite) writes nothing.
     let evaluator = Evaluator::new(&model).map_err(|e| eval_failure(e, states, None))?;
+    // One pass into memory (nothing is written unless every state evaluates); above
+    // the bound, a checking pass, then a writing one, in constant memory.
+    match evaluator.write_to_memory(&label, open()?, MAX_EVAL_OUTPUT_IN_MEMORY) {
+        Ok(Some(bytes)) => return out.write_bytes(&bytes),
+        Ok(None) => {}
+        Err(e) => return Err(eval_failure(e, states, piped.as_deref())),
+    }
     if let Err(e) = evaluator.check(&label, open()?) {
         return Err(eval_failure(e, states, piped.as_deref()));
     }

@@ -4,24 +4,28 @@
 //!
 //! Input: a JSON list of objects with keys `q`, `qd` (required), `qdd`, `tau` (optional),
 //! each an array of N numbers in joint order. Output: a JSON list with one object per
-//! state and exactly the keys `mass_matrix`, `coriolis`, `gravity`, `nonlinear`,
-//! `inverse_dynamics`, `forward_dynamics`, `com`, `com_jacobian`, `total_mass`
-//! (`inverse_dynamics` is `null` without `qdd`, `forward_dynamics` without `tau`).
+//! state and exactly the keys, in this order, `com`, `com_jacobian`, `coriolis`,
+//! `forward_dynamics`, `gravity`, `inverse_dynamics`, `mass_matrix`, `nonlinear`,
+//! `total_mass` (`inverse_dynamics` is `null` without `qdd`, `forward_dynamics` without
+//! `tau`).
 //!
-//! Both directions stream: [`Evaluator::check`] reads the list once, evaluating every
-//! state and holding one at a time, [`Evaluator::write`] reads it again and writes each
-//! result as it is computed, so hundreds of thousands of states take constant memory and
-//! bad input writes nothing.
+//! Bad input writes nothing: [`Evaluator::write_to_memory`] builds the output in memory
+//! in one pass, up to a bound; above it, [`Evaluator::check`] reads the list and
+//! evaluates every state, then [`Evaluator::write`] reads it again and writes each
+//! result as it is computed, in constant memory. Inputs up to 64 MiB are parsed from
+//! memory, larger ones streamed one state at a time.
 
 use std::fmt;
 use std::io::{Read, Write};
 
 use serde::de::{self, Deserializer as _, SeqAccess, Visitor};
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
+use serde_json::ser::{CompactFormatter, Formatter as _};
 
 use exodyn_codegen::description::{Model, QuantityKind};
-use exodyn_codegen::mechanics::{Argument, DerivationError, FunctionId};
-use exodyn_jit::plant::{JitModel, PlantError};
+use exodyn_codegen::emit::{Function, Input};
+use exodyn_codegen::mechanics::{Derivation, DerivationError, FunctionId};
+use exodyn_codegen::symbolic::Quantity;
 use exodyn_jit::JitFunction;
 
 /// One input state.
@@ -140,12 +144,47 @@ fn input_error(file: &str, e: &serde_json::Error) -> EvalError {
     }
 }
 
+/// Inputs up to this size are read into memory and parsed from the slice (several times
+/// faster than through `Read`); larger ones are streamed.
+const IN_MEMORY: u64 = 64 * 1024 * 1024;
+
 /// Calls `each` on every state of the JSON list read from `input`, one at a time.
 fn for_each_state<R: Read>(
     file: &str,
     input: R,
     mut each: impl FnMut(usize, State) -> Result<(), EvalError>,
 ) -> Result<usize, EvalError> {
+    let mut head = Vec::new();
+    let mut input = input;
+    (&mut input)
+        .take(IN_MEMORY)
+        .read_to_end(&mut head)
+        .map_err(EvalError::Io)?;
+    let result = if (head.len() as u64) < IN_MEMORY {
+        drive(&mut serde_json::Deserializer::from_slice(&head), &mut each)
+    } else {
+        let rest = std::io::BufReader::new(head.as_slice().chain(input));
+        drive(&mut serde_json::Deserializer::from_reader(rest), &mut each)
+    };
+    result.map_err(|e| match e {
+        Stop::Each(e) => e,
+        Stop::Json(e) => match e.classify() {
+            serde_json::error::Category::Io => EvalError::Io(std::io::Error::other(e.to_string())),
+            _ => input_error(file, &e),
+        },
+    })
+}
+
+/// Why reading the list stopped: the callback failed, or the JSON did.
+enum Stop {
+    Each(EvalError),
+    Json(serde_json::Error),
+}
+
+fn drive<'de, R: serde_json::de::Read<'de>>(
+    de: &mut serde_json::Deserializer<R>,
+    each: &mut impl FnMut(usize, State) -> Result<(), EvalError>,
+) -> Result<usize, Stop> {
     struct Each<'a, F> {
         each: &'a mut F,
         failure: &'a mut Option<EvalError>,
@@ -168,19 +207,16 @@ fn for_each_state<R: Read>(
         }
     }
     let mut failure = None;
-    let mut de = serde_json::Deserializer::from_reader(std::io::BufReader::new(input));
     let result = de.deserialize_seq(Each {
-        each: &mut each,
+        each,
         failure: &mut failure,
     });
     if let Some(f) = failure {
-        return Err(f);
+        return Err(Stop::Each(f));
     }
-    let count = result.and_then(|n| de.end().map(|()| n));
-    count.map_err(|e| match e.classify() {
-        serde_json::error::Category::Io => EvalError::Io(std::io::Error::other(e.to_string())),
-        _ => input_error(file, &e),
-    })
+    result
+        .and_then(|n| de.end().map(|()| n))
+        .map_err(Stop::Json)
 }
 
 fn check_lengths(file: &str, n: usize, k: usize, s: &State) -> Result<(), EvalError> {
@@ -219,33 +255,76 @@ const REPORTED: [(&str, FunctionId); 9] = [
 const INVERSE: usize = 4;
 const FORWARD: usize = 5;
 
-/// One output object, serialised with the keys in [`REPORTED`] order.
-#[derive(Serialize)]
-struct Output<'a> {
-    mass_matrix: Rows<'a>,
-    coriolis: &'a [f64],
-    gravity: &'a [f64],
-    nonlinear: &'a [f64],
-    inverse_dynamics: Option<&'a [f64]>,
-    forward_dynamics: Option<&'a [f64]>,
-    com: &'a [f64],
-    com_jacobian: Rows<'a>,
-    total_mass: f64,
-}
+/// The output objects, written as `serde_json::to_string_pretty` of the whole list writes
+/// them (two-space indentation, keys in alphabetical order as a JSON map prints them,
+/// numbers by serde_json's own formatter), straight into a byte buffer.
+struct Json(Vec<u8>);
 
-/// A row-major matrix serialised as a list of rows.
-struct Rows<'a>(&'a [f64], usize);
+impl Json {
+    fn number(&mut self, x: f64) {
+        // Writing into a Vec cannot fail.
+        let _ = CompactFormatter.write_f64(&mut self.0, x);
+    }
 
-impl Serialize for Rows<'_> {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_seq(self.0.chunks(self.1.max(1)))
+    /// `"key": ` at the object's key indentation, after a comma unless it is the first.
+    fn key(&mut self, key: &str, first: bool) {
+        self.0
+            .extend_from_slice(if first { b"\n    \"" } else { b",\n    \"" });
+        self.0.extend_from_slice(key.as_bytes());
+        self.0.extend_from_slice(b"\": ");
+    }
+
+    /// A list of numbers whose items are indented by `indent` spaces.
+    fn list(&mut self, values: &[f64], indent: usize) {
+        const SPACES: &[u8; 16] = b"                ";
+        let pad = &SPACES[..indent.min(16)];
+        self.0.push(b'[');
+        for (i, &v) in values.iter().enumerate() {
+            self.0
+                .extend_from_slice(if i == 0 { b"\n" } else { b",\n" });
+            self.0.extend_from_slice(pad);
+            self.number(v);
+        }
+        if !values.is_empty() {
+            self.0.push(b'\n');
+            self.0.extend_from_slice(&pad[2..]);
+        }
+        self.0.push(b']');
+    }
+
+    fn vector(&mut self, key: &str, values: Option<&[f64]>, first: bool) {
+        self.key(key, first);
+        match values {
+            Some(v) => self.list(v, 6),
+            None => self.0.extend_from_slice(b"null"),
+        }
+    }
+
+    /// A row-major matrix of `columns` columns as a list of rows.
+    fn matrix(&mut self, key: &str, values: &[f64], columns: usize) {
+        self.key(key, false);
+        self.0.push(b'[');
+        for (i, row) in values.chunks(columns.max(1)).enumerate() {
+            self.0
+                .extend_from_slice(if i == 0 { b"\n      " } else { b",\n      " });
+            self.list(row, 8);
+        }
+        if !values.is_empty() {
+            self.0.extend_from_slice(b"\n    ");
+        }
+        self.0.push(b']');
     }
 }
 
-/// A model's reported functions, compiled once and evaluated at any number of states.
+/// A model's reported functions, compiled once as one function (so that the sines and
+/// cosines, the link poses and velocities they share are computed once per state) and
+/// evaluated at any number of states.
 pub struct Evaluator {
     dof: usize,
-    functions: Vec<JitFunction>,
+    function: JitFunction,
+    /// Where each reported output lies in the function's one output, in [`REPORTED`]
+    /// order.
+    ranges: Vec<std::ops::Range<usize>>,
     params: Vec<f64>,
 }
 
@@ -267,27 +346,52 @@ impl Evaluator {
             QuantityKind::InverseDynamics,
             QuantityKind::ForwardDynamics,
         ];
-        m.lqr = None;
-        let compiled = JitModel::new(&m).map_err(|e| match e {
-            PlantError::Derivation(e) => EvalError::Derivation(e),
-            other => EvalError::Compile(other.to_string()),
-        })?;
-        let functions = REPORTED
-            .iter()
-            .map(|(_, id)| {
-                let f = match id {
-                    FunctionId::ForwardDynamics => compiled.forward_dynamics(),
-                    id => compiled.function(id),
-                };
-                f.cloned().ok_or_else(|| {
-                    EvalError::Compile(format!("the derivation has no `{}`", id.name()))
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let d = Derivation::new(&m)?;
+        let mut entries = Vec::new();
+        let mut ranges = Vec::new();
+        for (_, id) in &REPORTED {
+            let f = match id {
+                FunctionId::ForwardDynamics => d.forward_dynamics(),
+                id => d.function(id),
+            };
+            let f = f.ok_or_else(|| {
+                EvalError::Compile(format!("the derivation has no `{}`", id.name()))
+            })?;
+            let start = entries.len();
+            entries.extend(f.roots());
+            ranges.push(start..entries.len());
+        }
+        let mut inputs = vec![
+            Input::array("q", d.q.clone()),
+            Input::array("qd", d.qd.clone()),
+            Input::array("qdd", d.qdd.clone()),
+            Input::array("tau", d.tau.clone()),
+        ];
+        if !d.params.is_empty() {
+            inputs.push(Input::array("p", d.params.clone()));
+        }
+        let combined = Function {
+            name: "reported".into(),
+            doc: "Every output of `exodyn eval`, one after the other.".into(),
+            inputs,
+            outputs: vec![Quantity::vector("all", entries)],
+        };
+        let compiled = exodyn_jit::compile(&d.graph, &[combined])
+            .map_err(|e| EvalError::Compile(e.to_string()))?;
+        let function = compiled
+            .functions()
+            .first()
+            .cloned()
+            .ok_or_else(|| EvalError::Compile("nothing was compiled".into()))?;
         Ok(Evaluator {
             dof: model.dof(),
-            functions,
-            params: compiled.parameter_defaults().to_vec(),
+            function,
+            ranges,
+            params: model
+                .symbolic
+                .iter()
+                .map(|p| model.parameter_value(p))
+                .collect(),
         })
     }
 
@@ -299,7 +403,7 @@ impl Evaluator {
     /// [`EvalError::Length`] for an array of the wrong length, [`EvalError::NotFinite`]
     /// for a state where the dynamics are not finite.
     pub fn check<R: Read>(&self, file: &str, input: R) -> Result<usize, EvalError> {
-        self.run(file, input, None)
+        self.run(file, input, None::<&mut std::io::Sink>)
     }
 
     /// Evaluates every state of the JSON list read from `input` (labelled `file`),
@@ -318,47 +422,54 @@ impl Evaluator {
         self.run(file, input, Some(out))
     }
 
-    fn run<R: Read>(
+    /// Evaluates every state of the JSON list read from `input` and returns the output
+    /// [`Evaluator::write`] would write, built in memory in one pass; `Ok(None)` when it
+    /// would exceed `limit` bytes (then use [`Evaluator::check`] and
+    /// [`Evaluator::write`], which take constant memory).
+    ///
+    /// # Errors
+    /// As [`Evaluator::check`].
+    pub fn write_to_memory<R: Read>(
         &self,
         file: &str,
         input: R,
-        mut out: Option<&mut dyn Write>,
+        limit: usize,
+    ) -> Result<Option<Vec<u8>>, EvalError> {
+        let mut out = Bounded {
+            bytes: Vec::new(),
+            limit,
+            full: false,
+        };
+        match self.run(file, input, Some(&mut out)) {
+            Ok(_) => Ok(Some(out.bytes)),
+            Err(_) if out.full => Ok(None),
+            Err(e) => Err(e),
+        }
+    }
+
+    fn run<R: Read, W: Write>(
+        &self,
+        file: &str,
+        input: R,
+        mut out: Option<&mut W>,
     ) -> Result<usize, EvalError> {
         let n = self.dof;
         let zeros = vec![0.0; n];
-        // One buffer per output, reused for every state.
-        let mut values: Vec<Vec<f64>> = self
-            .functions
-            .iter()
-            .map(|f| vec![0.0; f.output_lengths().iter().sum()])
-            .collect();
-        let mut object = Vec::new();
+        let mut all = vec![0.0; self.ranges.last().map_or(0, |r| r.end)];
+        let mut json = Json(Vec::new());
         let mut first = true;
         let count = for_each_state(file, input, |k, s| {
             check_lengths(file, n, k, &s)?;
             let qdd = s.qdd.as_deref().unwrap_or(&zeros);
             let tau = s.tau.as_deref().unwrap_or(&zeros);
-            for (j, ((key, id), f)) in REPORTED.iter().zip(&self.functions).enumerate() {
-                if (j == INVERSE && s.qdd.is_none()) || (j == FORWARD && s.tau.is_none()) {
-                    continue;
-                }
-                let mut args: Vec<&[f64]> = id
-                    .arguments()
-                    .iter()
-                    .map(|a| match a {
-                        Argument::Q => s.q.as_slice(),
-                        Argument::Qd => s.qd.as_slice(),
-                        Argument::Qdd => qdd,
-                        Argument::Tau => tau,
-                        Argument::Immersion => &[],
-                    })
-                    .collect();
-                if !self.params.is_empty() {
-                    args.push(&self.params);
-                }
-                f.call(&args, &mut [values[j].as_mut_slice()])
-                    .map_err(|e| EvalError::Compile(e.to_string()))?;
-                if !values[j].iter().all(|v| v.is_finite()) {
+            let args: [&[f64]; 5] = [&s.q, &s.qd, qdd, tau, &self.params];
+            let k_args = if self.params.is_empty() { 4 } else { 5 };
+            self.function
+                .call(&args[..k_args], &mut [all.as_mut_slice()])
+                .map_err(|e| EvalError::Compile(e.to_string()))?;
+            for (j, ((key, _), range)) in REPORTED.iter().zip(&self.ranges).enumerate() {
+                let unused = (j == INVERSE && s.qdd.is_none()) || (j == FORWARD && s.tau.is_none());
+                if !unused && !all[range.clone()].iter().all(|v| v.is_finite()) {
                     return Err(EvalError::NotFinite {
                         file: file.into(),
                         state: k,
@@ -366,33 +477,34 @@ impl Evaluator {
                     });
                 }
             }
+            let values: [&[f64]; 9] = std::array::from_fn(|j| &all[self.ranges[j].clone()]);
             let Some(out) = out.as_deref_mut() else {
                 return Ok(());
             };
-            let output = Output {
-                mass_matrix: Rows(&values[0], n),
-                coriolis: &values[1],
-                gravity: &values[2],
-                nonlinear: &values[3],
-                inverse_dynamics: s.qdd.is_some().then_some(values[INVERSE].as_slice()),
-                forward_dynamics: s.tau.is_some().then_some(values[FORWARD].as_slice()),
-                com: &values[6],
-                com_jacobian: Rows(&values[7], n),
-                total_mass: values[8].first().copied().unwrap_or(0.0),
-            };
-            object.clear();
-            serde_json::to_writer_pretty(&mut object, &output)
-                .map_err(|e| EvalError::Io(std::io::Error::other(e)))?;
-            out.write_all(if first { b"[\n  " } else { b",\n  " })
-                .map_err(EvalError::Io)?;
+            json.0.clear();
+            json.0
+                .extend_from_slice(if first { b"[\n  {" } else { b",\n  {" });
             first = false;
-            // The object one level in: every line after its first indented by two.
-            for (i, line) in object.split(|&b| b == b'\n').enumerate() {
-                if i > 0 {
-                    out.write_all(b"\n  ").map_err(EvalError::Io)?;
-                }
-                out.write_all(line).map_err(EvalError::Io)?;
-            }
+            json.vector("com", Some(values[6]), true);
+            json.matrix("com_jacobian", values[7], n);
+            json.vector("coriolis", Some(values[1]), false);
+            json.vector(
+                "forward_dynamics",
+                s.tau.is_some().then_some(values[FORWARD]),
+                false,
+            );
+            json.vector("gravity", Some(values[2]), false);
+            json.vector(
+                "inverse_dynamics",
+                s.qdd.is_some().then_some(values[INVERSE]),
+                false,
+            );
+            json.matrix("mass_matrix", values[0], n);
+            json.vector("nonlinear", Some(values[3]), false);
+            json.key("total_mass", false);
+            json.number(values[8].first().copied().unwrap_or(0.0));
+            json.0.extend_from_slice(b"\n  }");
+            out.write_all(&json.0).map_err(EvalError::Io)?;
             Ok(())
         })?;
         if let Some(out) = out {
@@ -400,6 +512,27 @@ impl Evaluator {
                 .map_err(EvalError::Io)?;
         }
         Ok(count)
+    }
+}
+
+/// A writer into memory that refuses to grow beyond `limit` bytes.
+struct Bounded {
+    bytes: Vec<u8>,
+    limit: usize,
+    full: bool,
+}
+
+impl Write for Bounded {
+    fn write(&mut self, data: &[u8]) -> std::io::Result<usize> {
+        if self.bytes.len() + data.len() > self.limit {
+            self.full = true;
+            return Err(std::io::Error::other("the output is too large to hold"));
+        }
+        self.bytes.extend_from_slice(data);
+        Ok(data.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
     }
 }
 
@@ -461,5 +594,51 @@ pub fn with_hint_at(e: EvalError, at: &str) -> EvalError {
             }
         }
         other => other,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pendulum() -> Model {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../descriptions/models/two_link_pendulum.yaml");
+        exodyn_codegen::load(&path, None)
+            .unwrap_or_else(|d| panic!("{d}"))
+            .model
+    }
+
+    #[test]
+    fn the_output_is_the_pretty_json_of_the_whole_list() {
+        let states = r#"[{"q": [0.1, -0.2], "qd": [0.3, 0.4]},
+            {"q": [1, 2], "qd": [0, 0], "qdd": [1, -1], "tau": [0.5, 2]}]"#;
+        let out = evaluate(&pendulum(), "s.json", states).expect("evaluates");
+        let value: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+        let pretty = serde_json::to_string_pretty(&value).expect("prints") + "\n";
+        assert_eq!(out, pretty);
+        assert_eq!(value.as_array().map(Vec::len), Some(2));
+        assert!(value[0]["inverse_dynamics"].is_null() && value[0]["forward_dynamics"].is_null());
+        assert_eq!(value[1]["mass_matrix"].as_array().map(Vec::len), Some(2));
+        assert_eq!(
+            evaluate(&pendulum(), "s.json", "[]").expect("empty"),
+            "[]\n"
+        );
+    }
+
+    #[test]
+    fn inverse_then_forward_dynamics_is_the_identity() {
+        let states = r#"[{"q": [0.7, -0.4], "qd": [1.5, -2], "qdd": [0.25, 3]}]"#;
+        let out = evaluate(&pendulum(), "s.json", states).expect("evaluates");
+        let value: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+        let tau: Vec<f64> = serde_json::from_value(value[0]["inverse_dynamics"].clone()).unwrap();
+        let again = format!(r#"[{{"q": [0.7, -0.4], "qd": [1.5, -2], "tau": {tau:?}}}]"#);
+        let out = evaluate(&pendulum(), "s.json", &again).expect("evaluates");
+        let value: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+        let qdd: Vec<f64> = serde_json::from_value(value[0]["forward_dynamics"].clone()).unwrap();
+        assert!(
+            (qdd[0] - 0.25).abs() < 1e-12 && (qdd[1] - 3.0).abs() < 1e-12,
+            "{qdd:?}"
+        );
     }
 }
