@@ -34,14 +34,14 @@ pub const EXODYN_FAULT_NON_FINITE_COMMAND: u32 = 1 << 6;
 pub const EXODYN_FAULT_SENSOR_INVALID: u32 = 1 << 7;
 
 const _: () = assert!(
-    EXODYN_FAULT_NON_FINITE_SENSOR == FaultCode::NON_FINITE_SENSOR.0
-        && EXODYN_FAULT_OUT_OF_RANGE == FaultCode::OUT_OF_RANGE.0
-        && EXODYN_FAULT_CONTACT_DROPOUT == FaultCode::CONTACT_DROPOUT.0
-        && EXODYN_FAULT_STALE_TIMESTAMP == FaultCode::STALE_TIMESTAMP.0
-        && EXODYN_FAULT_MISSED_TICK == FaultCode::MISSED_TICK.0
-        && EXODYN_FAULT_OPPOSITION == FaultCode::OPPOSITION.0
-        && EXODYN_FAULT_NON_FINITE_COMMAND == FaultCode::NON_FINITE_COMMAND.0
-        && EXODYN_FAULT_SENSOR_INVALID == FaultCode::SENSOR_INVALID.0
+    EXODYN_FAULT_NON_FINITE_SENSOR == FaultCode::NON_FINITE_SENSOR.bits()
+        && EXODYN_FAULT_OUT_OF_RANGE == FaultCode::OUT_OF_RANGE.bits()
+        && EXODYN_FAULT_CONTACT_DROPOUT == FaultCode::CONTACT_DROPOUT.bits()
+        && EXODYN_FAULT_STALE_TIMESTAMP == FaultCode::STALE_TIMESTAMP.bits()
+        && EXODYN_FAULT_MISSED_TICK == FaultCode::MISSED_TICK.bits()
+        && EXODYN_FAULT_OPPOSITION == FaultCode::OPPOSITION.bits()
+        && EXODYN_FAULT_NON_FINITE_COMMAND == FaultCode::NON_FINITE_COMMAND.bits()
+        && EXODYN_FAULT_SENSOR_INVALID == FaultCode::SENSOR_INVALID.bits()
 );
 
 /// Channels of the balance loop: the 5 joint angles (rad, ±0.6), then their rates

@@ -707,8 +707,8 @@ struct Oracle<T, const N: usize, const S: usize> {
     last_valid: Option<[T; S]>,
 }
 
-const INPUT: u32 = FaultCode::CHANNELS.0 | FaultCode::TIMING.0;
-const OPP: u32 = FaultCode::OPPOSITION.0;
+const INPUT: u32 = FaultCode::CHANNELS.bits() | FaultCode::TIMING.bits();
+const OPP: u32 = FaultCode::OPPOSITION.bits();
 
 impl<T: Scalar, const N: usize, const S: usize> Oracle<T, N, S> {
     fn observe(&mut self, checked: u32, present: u32) {
@@ -802,7 +802,7 @@ fn run_case<T: Scalar, P: Plant<T, N, S>, const N: usize, const S: usize>(
                 }
                 Injection::NonFinite(v) | Injection::Outside(v) => channels[i] = v,
             }
-            expected |= channel_code(specs[i].kind, injection).0;
+            expected |= channel_code(specs[i].kind, injection).bits();
         }
         now = match plan.gap {
             Gap::OnTime(g) | Gap::Late(g) => now.wrapping_add(g),
@@ -821,7 +821,7 @@ fn run_case<T: Scalar, P: Plant<T, N, S>, const N: usize, const S: usize>(
             }
             _ => (now, now, 0),
         });
-        expected |= timing.0;
+        expected |= timing.bits();
         // The oracle, up to the controller.
         let input = expected;
         let before = oracle.latched & !OPP;
@@ -885,9 +885,9 @@ fn run_case<T: Scalar, P: Plant<T, N, S>, const N: usize, const S: usize>(
         let mut present = 0u32;
         if let Some(r) = requested {
             if r.iter().any(|v| !v.is_finite()) {
-                present = FaultCode::NON_FINITE_COMMAND.0;
+                present = FaultCode::NON_FINITE_COMMAND.bits();
             }
-            oracle.observe(FaultCode::NON_FINITE_COMMAND.0, present);
+            oracle.observe(FaultCode::NON_FINITE_COMMAND.bits(), present);
         }
         expected |= present;
         let unsafe_now = oracle.latched & !OPP;
@@ -929,12 +929,8 @@ fn run_case<T: Scalar, P: Plant<T, N, S>, const N: usize, const S: usize>(
         }
         // Every tick: the fault code names exactly the injected causes, the latch holds
         // them for exactly `recovery_ticks` clean ticks.
-        assert_eq!(out.fault, FaultCode(expected), "{at}: fault detected");
-        assert_eq!(
-            out.latched,
-            FaultCode(oracle.latched),
-            "{at}: fault latched"
-        );
+        assert_eq!(out.fault.bits(), expected, "{at}: fault detected");
+        assert_eq!(out.latched.bits(), oracle.latched, "{at}: fault latched");
         assert_eq!(supervisor.fault(), out.latched, "{at}");
         assert_eq!(out.source, source, "{at}: command source");
         if plan.channels.is_empty()

@@ -630,7 +630,8 @@ fn items(
     let n1_lit = Literal::usize_unsuffixed(n + 1);
     let n2_lit = Literal::usize_unsuffixed(n + 2);
     let lower_len = Literal::usize_unsuffixed(n * (n + 1) / 2);
-    // The lower triangle, row by row, into nalgebra's column-major storage.
+    // The lower triangle, row by row, into the matrix (nalgebra's `(row, column)` index;
+    // constant indices of a fixed-size matrix, so no bounds check remains).
     let store_lower = (0..n)
         .flat_map(|a| (0..=a).map(move |b| (a, b)))
         .enumerate()
@@ -640,7 +641,7 @@ fn items(
                 Literal::usize_unsuffixed(a),
                 Literal::usize_unsuffixed(b),
             );
-            quote! { p.data.0[#b][#a] = lower[#i]; }
+            quote! { p[(#a, #b)] = lower[#i]; }
         })
         .collect::<Vec<_>>();
     // The diagonal's places in a lower triangle stored row by row.
@@ -658,7 +659,7 @@ fn items(
     let column_arms = (0..m).map(|j| {
         let f = format_ident!("measurement_column_{}", first[j]);
         let j = Literal::usize_unsuffixed(j);
-        quote! { #j => #f(&p.data.0, h, dx), }
+        quote! { #j => #f(&columns, h, dx), }
     });
     let name = &s.name;
     let period = Literal::f64_unsuffixed(s.period);
@@ -755,8 +756,8 @@ fn items(
             fn h_jacobian(&self, x: &[T; #n_lit], u: &[T; #u_lit]) -> [[T; #n_lit]; #m_lit] {
                 h_jacobian(x, u #call)
             }
-            // The kernels take nalgebra's column-major storage and read its lower
-            // triangle.
+            // The kernels take the matrices as column arrays (nalgebra's `From`) and read
+            // their lower triangles.
             fn covariance_predict(
                 &self,
                 x: &[T; #n_lit],
@@ -764,7 +765,8 @@ fn items(
                 p: &mut #rt::linalg::Matrix<T, #n_lit, #n_lit>,
                 q: &#rt::linalg::Matrix<T, #n_lit, #n_lit>,
             ) -> bool {
-                let lower = covariance_predict(x, u #call, &p.data.0, &q.data.0);
+                let (p_columns, q_columns): ([[T; #n_lit]; #n_lit], [[T; #n_lit]; #n_lit]) = ((*p).into(), (*q).into());
+                let lower = covariance_predict(x, u #call, &p_columns, &q_columns);
                 let finite = [#(lower[#diagonal]),*].iter().all(|v| <T as #rt::Real>::is_finite(*v));
                 if finite {
                     #(#store_lower)*
@@ -780,7 +782,8 @@ fn items(
                 a: T,
                 b: T,
             ) {
-                let lower = covariance_update(&p.data.0, ph, &[a, b], dx);
+                let columns: [[T; #n_lit]; #n_lit] = (*p).into();
+                let lower = covariance_update(&columns, ph, &[a, b], dx);
                 #(#store_lower)*
                 *dx = core::array::from_fn(|a| lower[#lower_len + a]);
             }
@@ -792,6 +795,7 @@ fn items(
                 dx: &[T; #n_lit],
                 ph: &mut [T; #n_lit],
             ) -> (T, T) {
+                let columns: [[T; #n_lit]; #n_lit] = (*p).into();
                 let c = match j {
                     #(#column_arms)*
                     _ => [T::lit(f64::NAN); #n2_lit],
@@ -807,7 +811,8 @@ fn items(
             }
             fn is_positive_definite(&self, p: &#rt::linalg::Matrix<T, #n_lit, #n_lit>) -> bool {
                 let zero = <T as #rt::Real>::zero();
-                covariance_pivots(&p.data.0).iter().all(|d| <T as #rt::Real>::is_finite(*d) && *d > zero)
+                let columns: [[T; #n_lit]; #n_lit] = (*p).into();
+                covariance_pivots(&columns).iter().all(|d| <T as #rt::Real>::is_finite(*d) && *d > zero)
             }
         }
     }

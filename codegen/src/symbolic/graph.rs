@@ -7,8 +7,8 @@
 use std::collections::HashMap;
 
 use super::error::SymbolicError;
-use super::fxhash::FxBuildHasher;
 use super::node::{Constant, Id, Node, Symbol, SymbolId, SymbolKind, Unary};
+use rustc_hash::FxBuildHasher;
 
 /// Nested sums (products) are flattened into their parent only while the flattened
 /// operand list stays this short; this bounds the work of one constructor.

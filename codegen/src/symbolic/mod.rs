@@ -27,7 +27,6 @@
 mod derive;
 mod error;
 mod eval;
-mod fxhash;
 mod graph;
 mod node;
 mod print;

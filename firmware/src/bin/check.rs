@@ -528,22 +528,33 @@ mod host {
         }
     }
 
+    /// Compares the firmware image's output with the host's f32 and f64 runs of the same
+    /// scripts and prints the error and cost tables.
+    #[derive(clap::Parser)]
+    #[command(name = "check")]
+    struct Args {
+        /// The image's semihosting output.
+        output: String,
+        /// The profiling image's output (its marks), with `--trace` and `--disasm`.
+        #[arg(long, requires_all = ["trace", "disasm"])]
+        profile: Option<String>,
+        /// QEMU's instruction trace of the profiling image.
+        #[arg(long, requires = "profile")]
+        trace: Option<String>,
+        /// The profiling image's disassembly.
+        #[arg(long, requires = "profile")]
+        disasm: Option<String>,
+    }
+
     fn run() -> Result<bool, String> {
-        let args: Vec<String> = std::env::args().skip(1).collect();
-        let mut output = None;
-        let (mut profile, mut trace_path, mut disasm_path) = (None, None, None);
-        let mut it = args.iter();
-        while let Some(a) = it.next() {
-            match a.as_str() {
-                "--profile" => profile = it.next().cloned(),
-                "--trace" => trace_path = it.next().cloned(),
-                "--disasm" => disasm_path = it.next().cloned(),
-                _ if output.is_none() => output = Some(a.clone()),
-                _ => return Err(format!("unexpected argument {a}")),
-            }
-        }
-        let output =
-            output.ok_or("usage: check OUTPUT [--profile OUT --trace TRACE --disasm DISASM]")?;
+        // Bad arguments: clap prints the usage and exits with status 2.
+        let args = <Args as clap::Parser>::parse();
+        let Args {
+            output,
+            profile,
+            trace: trace_path,
+            disasm: disasm_path,
+        } = args;
         let printed = parse(&read(&output)?)?;
         let mut ok = printed.done;
         if !printed.done {

@@ -93,7 +93,6 @@ mod supervisor;
 mod tests;
 
 use core::fmt;
-use core::ops::{BitAnd, BitOr, BitOrAssign, Not};
 
 pub use supervisor::Supervisor;
 
@@ -124,104 +123,48 @@ pub enum SafeCommand {
     Hold,
 }
 
-/// A set of fault causes, one bit each, as the firmware reads it.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct FaultCode(pub u32);
+bitflags::bitflags! {
+    /// A set of fault causes, one bit each, as the firmware reads it (`bits()`).
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+    pub struct FaultCode: u32 {
+        /// A channel is NaN or infinite.
+        const NON_FINITE_SENSOR = 1 << 0;
+        /// An encoder, rate or load channel is outside its configured range.
+        const OUT_OF_RANGE = 1 << 1;
+        /// A contact channel is invalid (HAL flag cleared, non-finite or out of range).
+        const CONTACT_DROPOUT = 1 << 2;
+        /// The timestamp repeated the previous one or went backwards.
+        const STALE_TIMESTAMP = 1 << 3;
+        /// The gap since the previous frame exceeded the period plus the tolerance, or a
+        /// period passed with no frame ([`Supervisor::step_without_frame`]).
+        const MISSED_TICK = 1 << 4;
+        /// The patient's torque opposed the command beyond the threshold for long enough.
+        const OPPOSITION = 1 << 5;
+        /// The controller returned a non-finite command.
+        const NON_FINITE_COMMAND = 1 << 6;
+        /// The HAL flagged an encoder, rate or load channel invalid.
+        const SENSOR_INVALID = 1 << 7;
+
+        /// The causes found in the frame's channels.
+        const CHANNELS = Self::NON_FINITE_SENSOR.bits()
+            | Self::OUT_OF_RANGE.bits()
+            | Self::CONTACT_DROPOUT.bits()
+            | Self::SENSOR_INVALID.bits();
+        /// The causes found in the frame's timing.
+        const TIMING = Self::STALE_TIMESTAMP.bits() | Self::MISSED_TICK.bits();
+    }
+}
 
 impl FaultCode {
     /// No fault.
-    pub const NONE: FaultCode = FaultCode(0);
-    /// A channel is NaN or infinite.
-    pub const NON_FINITE_SENSOR: FaultCode = FaultCode(1 << 0);
-    /// An encoder, rate or load channel is outside its configured range.
-    pub const OUT_OF_RANGE: FaultCode = FaultCode(1 << 1);
-    /// A contact channel is invalid (HAL flag cleared, non-finite or out of range).
-    pub const CONTACT_DROPOUT: FaultCode = FaultCode(1 << 2);
-    /// The timestamp repeated the previous one or went backwards.
-    pub const STALE_TIMESTAMP: FaultCode = FaultCode(1 << 3);
-    /// The gap since the previous frame exceeded the period plus the tolerance, or a
-    /// period passed with no frame ([`Supervisor::step_without_frame`]).
-    pub const MISSED_TICK: FaultCode = FaultCode(1 << 4);
-    /// The patient's torque opposed the command beyond the threshold for long enough.
-    pub const OPPOSITION: FaultCode = FaultCode(1 << 5);
-    /// The controller returned a non-finite command.
-    pub const NON_FINITE_COMMAND: FaultCode = FaultCode(1 << 6);
-    /// The HAL flagged an encoder, rate or load channel invalid.
-    pub const SENSOR_INVALID: FaultCode = FaultCode(1 << 7);
-
-    /// The causes found in the frame's channels.
-    pub const CHANNELS: FaultCode = FaultCode(
-        Self::NON_FINITE_SENSOR.0
-            | Self::OUT_OF_RANGE.0
-            | Self::CONTACT_DROPOUT.0
-            | Self::SENSOR_INVALID.0,
-    );
-    /// The causes found in the frame's timing.
-    pub const TIMING: FaultCode = FaultCode(Self::STALE_TIMESTAMP.0 | Self::MISSED_TICK.0);
+    pub const NONE: FaultCode = FaultCode::empty();
     /// Every cause.
-    pub const ALL: FaultCode = FaultCode(
-        Self::CHANNELS.0 | Self::TIMING.0 | Self::OPPOSITION.0 | Self::NON_FINITE_COMMAND.0,
-    );
-
-    /// Whether every cause of `other` is in `self`.
-    #[inline]
-    pub const fn contains(self, other: FaultCode) -> bool {
-        self.0 & other.0 == other.0
-    }
-
-    /// Whether there is no cause at all.
-    #[inline]
-    pub const fn is_empty(self) -> bool {
-        self.0 == 0
-    }
-
-    /// The bits, as the firmware stores them.
-    #[inline]
-    pub const fn bits(self) -> u32 {
-        self.0
-    }
-
-    /// Whether `self` and `other` share a cause.
-    #[inline]
-    pub const fn intersects(self, other: FaultCode) -> bool {
-        self.0 & other.0 != 0
-    }
+    pub const ALL: FaultCode = FaultCode::all();
 
     /// `self` without the causes of `other`.
     #[inline]
     pub const fn without(self, other: FaultCode) -> FaultCode {
-        FaultCode(self.0 & !other.0)
-    }
-}
-
-impl BitOr for FaultCode {
-    type Output = FaultCode;
-    #[inline]
-    fn bitor(self, rhs: FaultCode) -> FaultCode {
-        FaultCode(self.0 | rhs.0)
-    }
-}
-
-impl BitOrAssign for FaultCode {
-    #[inline]
-    fn bitor_assign(&mut self, rhs: FaultCode) {
-        self.0 |= rhs.0;
-    }
-}
-
-impl BitAnd for FaultCode {
-    type Output = FaultCode;
-    #[inline]
-    fn bitand(self, rhs: FaultCode) -> FaultCode {
-        FaultCode(self.0 & rhs.0)
-    }
-}
-
-impl Not for FaultCode {
-    type Output = FaultCode;
-    #[inline]
-    fn not(self) -> FaultCode {
-        FaultCode(!self.0)
+        self.difference(other)
     }
 }
 

@@ -20,7 +20,7 @@ pub(super) const CAUSES: [FaultCode; 8] = [
 ];
 
 /// The causes that keep the controller from being called.
-pub(super) const INPUT: FaultCode = FaultCode(FaultCode::CHANNELS.0 | FaultCode::TIMING.0);
+pub(super) const INPUT: FaultCode = FaultCode::CHANNELS.union(FaultCode::TIMING);
 
 /// Bit `i` of a `u32` mask (none for `i >= 32`).
 #[inline]

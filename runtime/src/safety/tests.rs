@@ -157,7 +157,7 @@ fn every_channel_fault_is_named_in_the_tick_it_occurs() {
         (
             with(CONTACT, f64::NAN),
             all,
-            FaultCode(FaultCode::CONTACT_DROPOUT.0 | FaultCode::NON_FINITE_SENSOR.0),
+            FaultCode::CONTACT_DROPOUT | FaultCode::NON_FINITE_SENSOR,
         ),
         (with(CONTACT, -1.0), all, FaultCode::CONTACT_DROPOUT),
         (with(CONTACT, 801.0), all, FaultCode::CONTACT_DROPOUT),
@@ -171,11 +171,7 @@ fn every_channel_fault_is_named_in_the_tick_it_occurs() {
         (
             [f64::NAN, 9.0, -5.0, 5.0],
             all,
-            FaultCode(
-                FaultCode::NON_FINITE_SENSOR.0
-                    | FaultCode::OUT_OF_RANGE.0
-                    | FaultCode::CONTACT_DROPOUT.0,
-            ),
+            FaultCode::NON_FINITE_SENSOR | FaultCode::OUT_OF_RANGE | FaultCode::CONTACT_DROPOUT,
         ),
     ];
     for (k, (channels, valid, want)) in cases.into_iter().enumerate() {
@@ -590,7 +586,11 @@ fn fault_codes_are_distinct_bits() {
         super::supervisor::INPUT
     );
     assert!(FaultCode::NONE.is_empty() && FaultCode::ALL.contains(FaultCode::NONE));
-    assert_eq!(!FaultCode::NONE, FaultCode(u32::MAX));
+    assert_eq!(
+        !FaultCode::NONE,
+        FaultCode::ALL,
+        "the complement holds only causes"
+    );
     assert_eq!(FaultCode::ALL.without(FaultCode::ALL), FaultCode::NONE);
 }
 
