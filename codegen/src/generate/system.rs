@@ -203,9 +203,9 @@ fn first_with_row(hx: &[Vec<Id>]) -> Vec<usize> {
 }
 
 /// A square matrix argument `prefix` of fresh symbols `{prefix}_{c}_{r}` (all `n²`, so
-/// that the argument is a plain `[[T; n]; n]`) holding a symmetric matrix column by
-/// column, as nalgebra stores it (`[c][r]` is row r, column c), and the matrix read
-/// from its lower triangle (`r ≥ c`).
+/// that the argument is a plain `[T; n²]`) holding a symmetric matrix column by column,
+/// as nalgebra's `as_slice` gives it (`[c · n + r]` is row r, column c), and the matrix
+/// read from its lower triangle (`r ≥ c`).
 fn symmetric_input(
     g: &mut Graph,
     prefix: &str,
@@ -224,7 +224,7 @@ fn symmetric_input(
     let lower = (0..n)
         .map(|a| (0..n).map(|b| rows[a.min(b)][a.max(b)]).collect())
         .collect();
-    Ok((Input::matrix(prefix, &rows), lower))
+    Ok((Input::array(prefix, rows.concat()), lower))
 }
 
 /// A vector argument `prefix` of fresh symbols `{prefix}_{a}`.
@@ -630,6 +630,7 @@ fn items(
     let n1_lit = Literal::usize_unsuffixed(n + 1);
     let n2_lit = Literal::usize_unsuffixed(n + 2);
     let lower_len = Literal::usize_unsuffixed(n * (n + 1) / 2);
+    let nn_lit = Literal::usize_unsuffixed(n * n);
     // The lower triangle, row by row, into the matrix (nalgebra's `(row, column)` index;
     // constant indices of a fixed-size matrix, so no bounds check remains).
     let store_lower = (0..n)
@@ -659,7 +660,7 @@ fn items(
     let column_arms = (0..m).map(|j| {
         let f = format_ident!("measurement_column_{}", first[j]);
         let j = Literal::usize_unsuffixed(j);
-        quote! { #j => #f(&columns, h, dx), }
+        quote! { #j => #f(columns, h, dx), }
     });
     let name = &s.name;
     let period = Literal::f64_unsuffixed(s.period);
@@ -756,8 +757,8 @@ fn items(
             fn h_jacobian(&self, x: &[T; #n_lit], u: &[T; #u_lit]) -> [[T; #n_lit]; #m_lit] {
                 h_jacobian(x, u #call)
             }
-            // The kernels take the matrices as column arrays (nalgebra's `From`) and read
-            // their lower triangles.
+            // The kernels take the matrices as nalgebra's column-major slices (a fixed
+            // size, so the conversion never fails) and read their lower triangles.
             fn covariance_predict(
                 &self,
                 x: &[T; #n_lit],
@@ -765,8 +766,10 @@ fn items(
                 p: &mut #rt::linalg::Matrix<T, #n_lit, #n_lit>,
                 q: &#rt::linalg::Matrix<T, #n_lit, #n_lit>,
             ) -> bool {
-                let (p_columns, q_columns): ([[T; #n_lit]; #n_lit], [[T; #n_lit]; #n_lit]) = ((*p).into(), (*q).into());
-                let lower = covariance_predict(x, u #call, &p_columns, &q_columns);
+                let (Ok(p_columns), Ok(q_columns)) = (<&[T; #nn_lit]>::try_from(p.as_slice()), <&[T; #nn_lit]>::try_from(q.as_slice())) else {
+                    return false;
+                };
+                let lower = covariance_predict(x, u #call, p_columns, q_columns);
                 let finite = [#(lower[#diagonal]),*].iter().all(|v| <T as #rt::Real>::is_finite(*v));
                 if finite {
                     #(#store_lower)*
@@ -782,8 +785,10 @@ fn items(
                 a: T,
                 b: T,
             ) {
-                let columns: [[T; #n_lit]; #n_lit] = (*p).into();
-                let lower = covariance_update(&columns, ph, &[a, b], dx);
+                let Ok(columns) = <&[T; #nn_lit]>::try_from(p.as_slice()) else {
+                    return;
+                };
+                let lower = covariance_update(columns, ph, &[a, b], dx);
                 #(#store_lower)*
                 *dx = core::array::from_fn(|a| lower[#lower_len + a]);
             }
@@ -795,7 +800,9 @@ fn items(
                 dx: &[T; #n_lit],
                 ph: &mut [T; #n_lit],
             ) -> (T, T) {
-                let columns: [[T; #n_lit]; #n_lit] = (*p).into();
+                let Ok(columns) = <&[T; #nn_lit]>::try_from(p.as_slice()) else {
+                    return (T::lit(f64::NAN), T::lit(f64::NAN));
+                };
                 let c = match j {
                     #(#column_arms)*
                     _ => [T::lit(f64::NAN); #n2_lit],
@@ -811,8 +818,10 @@ fn items(
             }
             fn is_positive_definite(&self, p: &#rt::linalg::Matrix<T, #n_lit, #n_lit>) -> bool {
                 let zero = <T as #rt::Real>::zero();
-                let columns: [[T; #n_lit]; #n_lit] = (*p).into();
-                covariance_pivots(&columns).iter().all(|d| <T as #rt::Real>::is_finite(*d) && *d > zero)
+                let Ok(columns) = <&[T; #nn_lit]>::try_from(p.as_slice()) else {
+                    return false;
+                };
+                covariance_pivots(columns).iter().all(|d| <T as #rt::Real>::is_finite(*d) && *d > zero)
             }
         }
     }
