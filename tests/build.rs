@@ -1,4 +1,5 @@
-//! Emits the expression families of `src/families.rs` into `OUT_DIR/families.rs`.
+//! Emits the expression families of `src/families.rs` into `OUT_DIR/families.rs`, and
+//! the module that includes them (`OUT_DIR/compiled.rs`).
 
 #[path = "src/families.rs"]
 #[allow(dead_code)]
@@ -11,9 +12,18 @@ fn main() {
     match families::compiled_source() {
         Ok(code) => {
             let path = std::path::Path::new(&out_dir).join("families.rs");
-            if let Err(e) = std::fs::write(&path, code) {
-                eprintln!("error: cannot write {}: {e}", path.display());
-                std::process::exit(1);
+            // The module that includes it, under the generator's one lint policy.
+            let module = exodyn_codegen::generate::module_including(
+                "compiled",
+                "Code emitted by `build.rs` for every family in [`families`].",
+                "concat!(env!(\"OUT_DIR\"), \"/families.rs\")",
+            );
+            let wrapper = std::path::Path::new(&out_dir).join("compiled.rs");
+            for (path, text) in [(&path, code.as_str()), (&wrapper, module.as_str())] {
+                if let Err(e) = std::fs::write(path, text) {
+                    eprintln!("error: cannot write {}: {e}", path.display());
+                    std::process::exit(1);
+                }
             }
         }
         Err(e) => {

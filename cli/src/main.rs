@@ -676,8 +676,7 @@ fn eval(a: &ModelArgs, states: &Path, out: &mut Out) -> Result<(), Failure> {
                 .map_err(|e| cannot(&e)),
         }
     };
-    // First pass: evaluate everything and discard it, so that bad input (malformed, or
-    // a state where the dynamics are not finite) writes nothing.
+    // Bad input (malformed, or a state where the dynamics are not finite) writes nothing.
     let evaluator = Evaluator::new(&model).map_err(|e| eval_failure(e, states, None))?;
     // One pass into memory (nothing is written unless every state evaluates); above
     // the bound, a checking pass, then a writing one, in constant memory.

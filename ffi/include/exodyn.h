@@ -372,7 +372,7 @@ ExodynStatus exodyn_aquatic_set_drag(struct ExodynAquatic *state, int32_t drag);
 
 /**
  * Initialises the PDRAMA filter at rest (HAT upright, no support force) with the
- * placeholder tuning of [`exodyn_examples::pdrama_filter`]. May be called again to
+ * placeholder tuning of [`exodyn_kit::pdrama_filter`]. May be called again to
  * reset it.
  *
  * # Safety

@@ -1,12 +1,12 @@
 //! The three controllers of the firmware, in `f32`, behind opaque states the caller
 //! allocates: the balance controller on `cass5` (1 kHz), Kong's aquatic emulator for
 //! both legs of `kong7` (1 kHz), Kamnik's PDRAMA filter (2 kHz). Each step is the
-//! `exodyn-examples` function the no-panic firmware image links
-//! ([`exodyn_examples::exodyn_balance_step_f32`], …), so the C ABI runs the same code.
+//! `exodyn-kit` function the no-panic firmware image links
+//! ([`exodyn_kit::exodyn_balance_step_f32`], …), so the C ABI runs the same code.
 
 use core::mem::{align_of, needs_drop, size_of, MaybeUninit};
 
-use exodyn_examples::{
+use exodyn_kit::{
     aquatic_emulator, balance_controller_f32, exodyn_aquatic_tick_f32, exodyn_balance_step_f32,
     exodyn_pdrama_step_f32, pdrama_filter, AquaticF32, BalanceF32, PdramaEkf,
 };
@@ -355,7 +355,7 @@ pub unsafe extern "C" fn exodyn_aquatic_set_drag(
 }
 
 /// Initialises the PDRAMA filter at rest (HAT upright, no support force) with the
-/// placeholder tuning of [`exodyn_examples::pdrama_filter`]. May be called again to
+/// placeholder tuning of [`exodyn_kit::pdrama_filter`]. May be called again to
 /// reset it.
 ///
 /// # Safety

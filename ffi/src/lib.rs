@@ -56,7 +56,7 @@
 //!
 //! The crate is for C callers: a static library needs a panic handler, so on bare-metal
 //! targets this one defines it, and a Rust image, which has its own, uses
-//! `exodyn-examples` and `exodyn-runtime` directly instead.
+//! `exodyn-kit` and `exodyn-runtime` directly instead.
 #![no_std]
 #![deny(missing_docs, unsafe_op_in_unsafe_fn)]
 

@@ -1,5 +1,5 @@
 //! The firmware image's three loops for C: each controller behind the runtime's safety
-//! supervisor with the settings the image runs (`exodyn_examples::loops`): per-joint
+//! supervisor with the settings the image runs (`exodyn_kit::loops`): per-joint
 //! saturation and rate limits, the safe command while a fault is latched, the sensor
 //! and timing checks, recovery after a clean interval. Once per period, `_tick` with
 //! the period's timestamped frame of sensor channels; `_missed` instead when the
@@ -9,7 +9,7 @@
 //! One thin `extern "C"` wrapper per function (cbindgen reads no macros) over the
 //! generic bodies `tick` and `missed`.
 
-use exodyn_examples::loops::{self, AquaticLoop, BalanceLoop, Loop, PdramaLoop};
+use exodyn_kit::loops::{self, AquaticLoop, BalanceLoop, Loop, PdramaLoop};
 use exodyn_runtime::safety::{FaultCode, Frame, Supervisor};
 
 use crate::buffer::{input, output, status};

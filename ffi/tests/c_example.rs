@@ -1,7 +1,7 @@
 //! `c/example.c` against the Rust API: the C program is compiled with the host's C
 //! compiler (`$CC`, else `cc`) against the static library cargo built beside this test
 //! (`libexodyn_ffi-*.a` in `deps/`), run, and every call it prints is made again in
-//! Rust, on the generated models and the `exodyn-examples` controllers directly (not
+//! Rust, on the generated models and the `exodyn-kit` controllers directly (not
 //! through the C ABI). The results must be the same bits: the C ABI adds no arithmetic,
 //! and both sides run the same compiled code. Every check of the error paths the
 //! program makes must pass.
@@ -12,15 +12,15 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use exodyn_examples::loops::{self, AquaticLoop, BalanceLoop, Loop, PdramaLoop};
-use exodyn_examples::{
-    aquatic_emulator, balance_controller_f32, exodyn_aquatic_tick_f32, exodyn_balance_step_f32,
-    exodyn_pdrama_step_f32, pdrama_filter, AquaticF32, BalanceF32, PdramaEkf,
-};
 use exodyn_ffi::ExodynStatus::{
     self, EXODYN_BAD_VALUE, EXODYN_NOT_FINITE, EXODYN_OK, EXODYN_OUT_OF_RANGE,
 };
 use exodyn_generated::{cass12, cass5};
+use exodyn_kit::loops::{self, AquaticLoop, BalanceLoop, Loop, PdramaLoop};
+use exodyn_kit::{
+    aquatic_emulator, balance_controller_f32, exodyn_aquatic_tick_f32, exodyn_balance_step_f32,
+    exodyn_pdrama_step_f32, pdrama_filter, AquaticF32, BalanceF32, PdramaEkf,
+};
 use exodyn_runtime::aquatic::{AquaticFault, AquaticInput, LegSensors};
 use exodyn_runtime::safety::{Frame, Supervisor};
 use exodyn_runtime::{DragMode, RigidBodyDynamics};

@@ -1,7 +1,7 @@
 //! The firmware example's board-independent half, `no_std`: the scripted sensor
 //! sequences the project's three control loops run on, and the output format. The
 //! loops themselves, written once against a small hardware-abstraction trait
-//! ([`Board`]: a sensor frame in, a command out), are `exodyn_examples::loops`,
+//! ([`Board`]: a sensor frame in, a command out), are `exodyn_kit::loops`,
 //! re-exported here as [`loops`] (the C ABI runs them too).
 //!
 //! The image (`src/bin/board.rs`) runs them in `f32` on an emulated Cortex-M4F and
@@ -24,6 +24,6 @@
 pub mod script;
 pub mod wire;
 
-/// The loops, which live in `exodyn-examples` (the C ABI runs them too).
-pub use exodyn_examples::loops;
+/// The loops, which live in `exodyn-kit` (the C ABI runs them too).
+pub use exodyn_kit::loops;
 pub use loops::{Board, Loop};

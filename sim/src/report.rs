@@ -365,16 +365,18 @@ pub fn return_time(runs: &[Run], balance: &Balance, model: &Model) -> (String, V
         );
         rows.push(json!({ "run": r.spec.label, "from_onset_s": opt(o.return40_from_onset), "from_peak_s": opt(o.return40_from_peak), "thesis_s": THESIS_RETURN_TIME.0 }));
     }
-    let mut pushes: Vec<String> = runs
-        .iter()
-        .map(|r| {
-            r.spec
-                .push
-                .as_ref()
-                .map_or_else(|| "no push".into(), describe_push)
-        })
-        .collect();
-    pushes.dedup();
+    // Each distinct push of the runs once, in run order.
+    let mut pushes: Vec<String> = Vec::new();
+    for r in runs {
+        let p = r
+            .spec
+            .push
+            .as_ref()
+            .map_or_else(|| "no push".into(), describe_push);
+        if !pushes.contains(&p) {
+            pushes.push(p);
+        }
+    }
     let patient = model
         .patient
         .as_ref()

@@ -8,14 +8,8 @@
 
 pub mod families;
 
-/// Code emitted by `build.rs` for every family in [`families`].
-#[allow(
-    clippy::approx_constant,
-    reason = "emitted literals are exact values of the model, not approximations of π"
-)]
-pub mod compiled {
-    include!(concat!(env!("OUT_DIR"), "/families.rs"));
-}
+// `pub mod compiled`: the code emitted by `build.rs` for every family in [`families`].
+include!(concat!(env!("OUT_DIR"), "/compiled.rs"));
 
 /// SplitMix64: a small deterministic generator for reproducible random test points.
 #[derive(Clone, Debug)]

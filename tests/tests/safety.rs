@@ -1,5 +1,5 @@
 //! Fault injection: the runtime's safety supervisor (`exodyn_runtime::safety`) in front of
-//! every controller of `exodyn-examples` — the balance controller on `cass5`, the aquatic
+//! every controller of `exodyn-kit` — the balance controller on `cass5`, the aquatic
 //! emulator of `kong7` (both legs) and the PDRAMA filter's support force — in `f32` (as
 //! the firmware runs them) and `f64`, against every fault class, on thousands of random
 //! sequences.
@@ -21,12 +21,12 @@
     reason = "channels and outputs are indexed as the plan names them"
 )]
 
-use exodyn_examples::{
+use exodyn_generated::{cass5, kong7, pdrama};
+use exodyn_kit::{
     aquatic_emulator, balance_controller, balance_controller_f32, exodyn_aquatic_tick_f32,
     exodyn_balance_step_f32, exodyn_pdrama_step_f32, pdrama_filter, KongLeftLeg, KongRightLeg,
     PdramaEkf,
 };
-use exodyn_generated::{cass5, kong7, pdrama};
 use exodyn_runtime::aquatic::{
     AquaticEmulator, AquaticInput, AquaticOutput, Leg, LegModels, LegSensors,
 };

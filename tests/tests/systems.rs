@@ -452,7 +452,10 @@ fn names_like_the_generated_arguments_are_fine() {
         "{}",
         &g.code[..2000]
     );
-    assert!(g.code.contains("cov_: &[T; 4]"), "the covariance as a column-major slice");
+    assert!(
+        g.code.contains("cov_: &[T; 4]"),
+        "the covariance as a column-major slice"
+    );
     // The same numbers as the pendulum under its own names.
     let f = eval(
         &g,

@@ -277,8 +277,10 @@ impl Builder {
         for (name, code) in &rendered {
             let path = out_dir.join(format!("{name}.rs"));
             write_if_changed(&path, code)?;
-            index.push_str(&format!(
-                "/// Generated from the `{name}` description.\n#[allow(clippy::approx_constant, reason = \"emitted literals are exact model values, not approximations of constants\")]\npub mod {name} {{\n    include!(concat!(env!(\"OUT_DIR\"), \"/{name}.rs\"));\n}}\n"
+            index.push_str(&super::module_including(
+                name,
+                &format!("Generated from the `{name}` description."),
+                &format!("concat!(env!(\"OUT_DIR\"), \"/{name}.rs\")"),
             ));
             written.push(path);
         }

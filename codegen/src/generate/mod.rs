@@ -22,6 +22,17 @@ pub use files::{write_files, write_if_changed};
 pub use standalone::{write_crate, CrateOptions, RuntimeDependency, RUNTIME_VERSION};
 pub use system::{generate_system, GeneratedSystem};
 
+/// The one lint policy of a module that includes generated code, written on the `mod`
+/// item by every includer (`Builder`'s `models.rs`, the standalone crate's `lib.rs`, the
+/// tests' expression families): emitted literals are exact model values, which clippy's
+/// `approx_constant` would take for approximations of π or e.
+pub const MODULE_LINTS: &str = "#[allow(clippy::approx_constant, reason = \"emitted literals are exact model values, not approximations of constants\")]";
+
+/// `pub mod name { include!(path) }` under [`MODULE_LINTS`], with a doc line.
+pub fn module_including(name: &str, doc: &str, include: &str) -> String {
+    format!("/// {doc}\n{MODULE_LINTS}\npub mod {name} {{\n    include!({include});\n}}\n")
+}
+
 use crate::description::{self, Model};
 use crate::emit::{EmitError, Function, Input, RustFile};
 use crate::mechanics::{Argument, Derivation, DerivationError};

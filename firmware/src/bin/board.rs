@@ -507,7 +507,7 @@ mod image {
         measure("pdrama.ekf_step", profile, RUNS, &mut frames, |ch| {
             ekf_step(&mut filter, ch)
         });
-        let mut batch = exodyn_examples::pdrama_filter::<f32>();
+        let mut batch = exodyn_kit::pdrama_filter::<f32>();
         measure("pdrama.ekf_step_batch", profile, RUNS, &mut frames, |ch| {
             ekf_step_batch(&mut batch, ch)
         });
@@ -586,7 +586,7 @@ mod image {
         kong7::swing_left::buoyancy(q, 0.3)
     }
     #[inline(never)]
-    fn ekf_step_batch(filter: &mut exodyn_examples::PdramaEkf<f32>, ch: &[f32; 15]) -> [f32; 2] {
+    fn ekf_step_batch(filter: &mut exodyn_kit::PdramaEkf<f32>, ch: &[f32; 15]) -> [f32; 2] {
         let system = exodyn_generated::pdrama::System::<f32>::new();
         let z: [f32; 9] = core::array::from_fn(|i| ch[i]);
         let u: [f32; 6] = core::array::from_fn(|i| ch[9 + i]);

@@ -154,7 +154,7 @@ fn kong_weight<T: Real>() -> T {
 }
 
 impl<T: Scalar> AquaticLoop<T> {
-    /// Kong's actuated setting (see `exodyn_examples::aquatic_emulator`); a loop whose
+    /// Kong's actuated setting (see [`crate::aquatic_emulator`]); a loop whose
     /// sub-models did not fit together (they do) commands zero.
     pub fn new() -> Self {
         Self {
@@ -229,7 +229,7 @@ impl<T: Scalar> Loop<T, 14, 6> for AquaticLoop<T> {
 }
 
 /// The PDRAMA loop: Kamnik's filter (9 measurements, then the 6 loads it takes as
-/// inputs; the sequential update, as `exodyn_examples::exodyn_pdrama_step_f32`) → the
+/// inputs; the sequential update, as [`crate::exodyn_pdrama_step_f32`]) → the
 /// support force `(f_y, f_z)` the robot applies (N).
 pub struct PdramaLoop<T: Scalar> {
     filter: PdramaEkf<T>,
