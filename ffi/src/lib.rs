@@ -67,6 +67,7 @@ extern crate std;
 
 mod buffer;
 mod controllers;
+mod dynamics;
 mod models;
 mod supervised;
 

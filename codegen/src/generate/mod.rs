@@ -7,6 +7,7 @@
 //! file or directory and a rename.
 
 mod builder;
+mod c_abi;
 mod files;
 mod items;
 mod lqr;
@@ -18,6 +19,7 @@ use std::path::PathBuf;
 
 pub use crate::text::RESERVED_MODEL_NAMES;
 pub use builder::Builder;
+pub use c_abi::{c_abi_wrappers, CModel};
 pub use files::{write_files, write_if_changed};
 pub use standalone::{write_crate, CrateOptions, RuntimeDependency, RUNTIME_VERSION};
 pub use system::{generate_system, GeneratedSystem};
