@@ -10,7 +10,7 @@
 //! generic bodies `tick` and `missed`.
 
 use exodyn_kit::loops::{self, AquaticLoop, BalanceLoop, Loop, PdramaLoop};
-use exodyn_runtime::safety::{FaultCode, Frame, Supervisor};
+use exodyn_runtime::safety::{FaultCode, Frame, Supervisor, Timestamp};
 
 use crate::buffer::{input, output, status};
 use crate::controllers::{get, init, Opaque};
@@ -156,7 +156,7 @@ where
         // SAFETY: checked above; no other reference to the state is live.
         let inner = unsafe { get(state) }?;
         let frame = Frame {
-            timestamp_us,
+            timestamp: Timestamp::from_micros(timestamp_us),
             channels,
             valid,
         };

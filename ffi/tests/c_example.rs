@@ -22,7 +22,7 @@ use exodyn_kit::{
     exodyn_pdrama_step_f32, pdrama_filter, AquaticF32, BalanceF32, PdramaEkf,
 };
 use exodyn_runtime::aquatic::{AquaticFault, AquaticInput, LegSensors};
-use exodyn_runtime::safety::{Frame, Supervisor};
+use exodyn_runtime::safety::{Frame, Supervisor, Timestamp};
 use exodyn_runtime::{DragMode, RigidBodyDynamics};
 
 /// The newest `libexodyn_ffi*.a` beside this test's executable (cargo builds the
@@ -300,7 +300,7 @@ impl Replay {
                 }
                 "tick" => {
                     let frame = Frame {
-                        timestamp_us: r.timestamp_us,
+                        timestamp: Timestamp::from_micros(r.timestamp_us),
                         channels: array(&values::<f32>(&r.call.inputs)),
                         valid: r.valid,
                     };

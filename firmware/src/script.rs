@@ -3,7 +3,7 @@
 //! faults injected at fixed periods ([`Injection`]).
 
 use exodyn_generated::pdrama;
-use exodyn_runtime::safety::{FaultCode, Frame};
+use exodyn_runtime::safety::{FaultCode, Frame, Timestamp};
 use exodyn_runtime::Real;
 
 /// A fault the script injects: from period `at`, for `periods` periods.
@@ -122,7 +122,7 @@ impl Script<10> for BalanceScript {
             _ => {}
         }
         Frame {
-            timestamp_us,
+            timestamp: Timestamp::from_micros(timestamp_us),
             channels,
             valid: ALL_VALID,
         }
@@ -189,7 +189,7 @@ impl Script<14> for AquaticScript {
         // From period 1500 on the frames are 2 ms later than the count says.
         let late = if k >= 1500 { 2000 } else { 0 };
         Frame {
-            timestamp_us: k.wrapping_mul(1000).wrapping_add(late),
+            timestamp: Timestamp::from_micros(k.wrapping_mul(1000).wrapping_add(late)),
             channels,
             valid,
         }
@@ -267,7 +267,7 @@ impl Script<15> for PdramaScript {
             channels[10] = f32::INFINITY;
         }
         Frame {
-            timestamp_us,
+            timestamp: Timestamp::from_micros(timestamp_us),
             channels,
             valid: ALL_VALID,
         }

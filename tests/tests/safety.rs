@@ -34,6 +34,7 @@ use exodyn_runtime::control::{BalanceController, BalanceInput, BalanceOutput};
 use exodyn_runtime::linalg::{Scalar, Vector};
 use exodyn_runtime::safety::{
     Channel, CommandSource, FaultCode, Frame, Opposition, SafeCommand, SafetyConfig, Supervisor,
+    Timestamp,
 };
 use exodyn_runtime::{DragMode, Real, RigidBodyDynamics};
 
@@ -810,7 +811,7 @@ fn run_case<T: Scalar, P: Plant<T, N, S>, const N: usize, const S: usize>(
             Gap::Backwards(d) => now.wrapping_sub(d),
         };
         let frame = Frame {
-            timestamp_us: now,
+            timestamp: Timestamp::from_micros(now),
             channels: channels.map(T::lit),
             valid,
         };

@@ -141,7 +141,7 @@ mod host {
             .map(|k| {
                 let f = script.frame(k);
                 let frame = Frame {
-                    timestamp_us: f.timestamp_us,
+                    timestamp: f.timestamp,
                     channels: f.channels.map(&convert),
                     valid: f.valid,
                 };

@@ -27,9 +27,9 @@
 //! - **The first frame** has no previous timestamp: it is checked for its channels only,
 //!   and becomes the reference of the next one. The command starts at zero, so the first
 //!   controlled commands ramp up through the rate limiter.
-//! - **Timestamps** are `u32` microseconds that wrap. The gap to the previous frame is
-//!   `timestamp.wrapping_sub(previous)`: `0` is a repeated frame and a gap of `2^31` or
-//!   more is a jump *backwards* (by `2^32 − gap` µs), both
+//! - **Timestamps** are [`Timestamp`]s, `u32` microseconds that wrap. The gap to the
+//!   previous frame is [`Timestamp::since`]: `None` for a repeated frame or a jump
+//!   *backwards* (a wrapped gap of `2^31` µs or more), both
 //!   [`FaultCode::STALE_TIMESTAMP`]; a gap in `(period_us + tick_tolerance_us, 2^31)`
 //!   is [`FaultCode::MISSED_TICK`]; anything from 1 µs to `period_us +
 //!   tick_tolerance_us` is on time (early frames are not a fault). So the wrap from
@@ -211,11 +211,52 @@ pub struct SafetyConfig<T, const N: usize, const S: usize> {
     pub opposition: Option<Opposition<T, N>>,
 }
 
+/// When a frame was sampled: microseconds of a free-running `u32` clock, which wraps every
+/// `2^32` µs (71.6 minutes). Two instants are ordered by [`Timestamp::since`], which is
+/// right across the wrap for instants less than `2^31` µs (35.8 minutes) apart; the
+/// type has no `<`, so the wrap cannot be forgotten.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+#[repr(transparent)]
+pub struct Timestamp(u32);
+
+impl Timestamp {
+    /// The instant `us` µs on the clock.
+    #[inline]
+    pub const fn from_micros(us: u32) -> Self {
+        Timestamp(us)
+    }
+
+    /// The clock's reading (µs).
+    #[inline]
+    pub const fn micros(self) -> u32 {
+        self.0
+    }
+
+    /// How many µs after `earlier` this is, or `None` when it is not after it: the same
+    /// instant, or before it (a wrapped gap of `2^31` µs or more).
+    #[inline]
+    pub const fn since(self, earlier: Timestamp) -> Option<u32> {
+        let gap = self.0.wrapping_sub(earlier.0);
+        if gap == 0 || gap >= 1 << 31 {
+            None
+        } else {
+            Some(gap)
+        }
+    }
+
+    /// The instant `us` µs later (wrapping).
+    #[inline]
+    #[must_use]
+    pub const fn plus(self, us: u32) -> Self {
+        Timestamp(self.0.wrapping_add(us))
+    }
+}
+
 /// One tick's sensor readings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Frame<T, const S: usize> {
-    /// When the frame was sampled (µs, wrapping).
-    pub timestamp_us: u32,
+    /// When the frame was sampled.
+    pub timestamp: Timestamp,
     /// The channels' values.
     pub channels: [T; S],
     /// Bit `i`: the HAL says channel `i` is valid.
@@ -231,9 +272,9 @@ impl<T, const S: usize> Frame<T, S> {
     };
 
     /// A frame whose channels the HAL all reports valid.
-    pub fn new(timestamp_us: u32, channels: [T; S]) -> Self {
+    pub fn new(timestamp: Timestamp, channels: [T; S]) -> Self {
         Frame {
-            timestamp_us,
+            timestamp,
             channels,
             valid: Self::ALL_VALID,
         }

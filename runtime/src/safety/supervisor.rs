@@ -5,6 +5,7 @@ use crate::Real;
 
 use super::{
     Channel, CommandSource, ConfigError, FaultCode, Frame, SafeCommand, SafetyConfig, Supervised,
+    Timestamp,
 };
 
 /// The causes, in the order of [`Supervisor`]'s clean-tick counters.
@@ -46,9 +47,9 @@ pub struct Supervisor<T, const N: usize, const S: usize> {
     /// The channels of the last frame without a sensor or timing fault.
     last_valid: Option<[T; S]>,
     /// The previous frame's timestamp.
-    previous_us: Option<u32>,
+    previous: Option<Timestamp>,
     /// The timestamp of the last frame that was not stale.
-    reference_us: Option<u32>,
+    reference: Option<Timestamp>,
     /// Consecutive stale frames since then: each stood for a period that passed.
     stale_run: u32,
     latched: FaultCode,
@@ -121,8 +122,8 @@ impl<T: Real, const N: usize, const S: usize> Supervisor<T, N, S> {
             command: [zero; N],
             hold: [zero; N],
             last_valid: None,
-            previous_us: None,
-            reference_us: None,
+            previous: None,
+            reference: None,
             stale_run: 0,
             latched: FaultCode::NONE,
             clean: [0; 8],
@@ -159,7 +160,7 @@ impl<T: Real, const N: usize, const S: usize> Supervisor<T, N, S> {
         patient: Option<&[T; N]>,
     ) -> Supervised<T, N> {
         let before = self.latched.without(FaultCode::OPPOSITION);
-        let timing = self.check_timestamp(frame.timestamp_us);
+        let timing = self.check_timestamp(frame.timestamp);
         let (channels, bad) = self.check_channels(frame);
         let input = timing | channels;
         self.observe(INPUT, input);
@@ -232,39 +233,35 @@ impl<T: Real, const N: usize, const S: usize> Supervisor<T, N, S> {
     }
 
     /// The timing fault of a frame stamped `now` (module docs, "Timestamps").
-    fn check_timestamp(&mut self, now: u32) -> FaultCode {
-        let code = match (self.previous_us, self.reference_us) {
-            (Some(previous), Some(reference)) => {
-                let gap = now.wrapping_sub(previous);
+    fn check_timestamp(&mut self, now: Timestamp) -> FaultCode {
+        let code = match (self.previous, self.reference) {
+            (Some(previous), Some(reference)) => match now.since(previous) {
                 // Repeated (the previous stamp, or the last good one after stale
                 // frames) or behind.
-                if gap == 0 || gap >= 1 << 31 || now == reference {
-                    FaultCode::STALE_TIMESTAMP
-                } else if gap <= self.deadline_us {
-                    FaultCode::NONE
-                } else {
+                None => FaultCode::STALE_TIMESTAMP,
+                Some(_) if now == reference => FaultCode::STALE_TIMESTAMP,
+                Some(gap) if gap <= self.deadline_us => FaultCode::NONE,
+                Some(_) => {
                     // Late after the previous frame, but maybe on time after the last
                     // good one, a period later for each stale frame since.
-                    let since = now.wrapping_sub(reference);
                     let deadline = self
                         .deadline_us
                         .saturating_add(self.stale_run.saturating_mul(self.config.period_us));
-                    if since < 1 << 31 && since <= deadline {
-                        FaultCode::NONE
-                    } else {
-                        FaultCode::MISSED_TICK
+                    match now.since(reference) {
+                        Some(since) if since <= deadline => FaultCode::NONE,
+                        _ => FaultCode::MISSED_TICK,
                     }
                 }
-            }
+            },
             _ => FaultCode::NONE,
         };
         if code == FaultCode::STALE_TIMESTAMP {
             self.stale_run = self.stale_run.saturating_add(1);
         } else {
             self.stale_run = 0;
-            self.reference_us = Some(now);
+            self.reference = Some(now);
         }
-        self.previous_us = Some(now);
+        self.previous = Some(now);
         code
     }
 

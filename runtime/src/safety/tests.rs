@@ -76,7 +76,7 @@ impl Bench {
         patient: Option<&[f64; 2]>,
     ) -> Supervised<f64, 2> {
         let frame = Frame {
-            timestamp_us,
+            timestamp: Timestamp::from_micros(timestamp_us),
             channels,
             valid,
         };
@@ -354,7 +354,10 @@ fn gravity_only_uses_the_last_valid_frame_and_falls_back_to_zero() {
     for _ in 0..5 {
         b.tick(CLEAN, [8.0, 8.0]);
     }
-    let frame = Frame::new(b.now.wrapping_add(PERIOD_US), with(ENC, f64::NAN));
+    let frame = Frame::new(
+        Timestamp::from_micros(b.now.wrapping_add(PERIOD_US)),
+        with(ENC, f64::NAN),
+    );
     let o = b.s.step(&frame, |_| [0.0; 2], |_| [f64::NAN, 1.0], None);
     assert_eq!(o.source, CommandSource::ZeroFallback);
     assert_eq!(o.command, [6.0, 6.0]);
@@ -560,7 +563,12 @@ fn the_supervisor_is_generic_over_the_scalar() {
     for k in 0..40 {
         t = t.wrapping_add(1000);
         let q = if k % 7 == 3 { f32::NAN } else { 0.5 };
-        let o = s.step(&Frame::new(t, [q]), |q| [q[0] * 1e30], |_| [0.0], None);
+        let o = s.step(
+            &Frame::new(Timestamp::from_micros(t), [q]),
+            |q| [q[0] * 1e30],
+            |_| [0.0],
+            None,
+        );
         assert!(o.command[0].is_finite() && o.command[0].abs() <= 1.5);
         assert!((o.command[0] - last).abs() <= 1.0 + 1e-6);
         last = o.command[0];
@@ -668,7 +676,7 @@ fn bad_configurations_are_refused() {
     c.tick_tolerance_us = (1 << 31) - 1001;
     let mut s = Supervisor::new(c).unwrap();
     let o = s.step(
-        &Frame::new(0, with(ENC, 1.0)),
+        &Frame::new(Timestamp::from_micros(0), with(ENC, 1.0)),
         |_| [5.0; 2],
         |_| [5.0; 2],
         None,
@@ -721,4 +729,24 @@ fn bad_configurations_are_refused() {
     let mut sink = Sink(0);
     write!(sink, "{}", ConfigError::Range { channel: 3 }).unwrap();
     assert!(sink.0 > 10);
+}
+
+#[test]
+fn timestamps_are_ordered_across_the_wrap() {
+    let before = Timestamp::from_micros(u32::MAX - 499);
+    let after = before.plus(1000);
+    assert_eq!(after.micros(), 500, "the clock wrapped");
+    assert_eq!(after.since(before), Some(1000));
+    assert_eq!(before.since(after), None, "behind");
+    assert_eq!(after.since(after), None, "the same instant");
+    let half = Timestamp::from_micros(0).plus(1 << 31);
+    assert_eq!(
+        half.since(Timestamp::from_micros(0)),
+        None,
+        "2^31 µs apart is behind"
+    );
+    assert_eq!(
+        half.plus(u32::MAX).since(Timestamp::from_micros(0)),
+        Some((1 << 31) - 1)
+    );
 }
