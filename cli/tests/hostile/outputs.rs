@@ -545,9 +545,17 @@ fn urdf_out_is_a_device_node() {
         .arg(&out)
         .args(["c", "1", "3"])
         .status();
-    if !made.is_ok_and(|s| s.success()) {
-        missing_tool("mknod is not available");
-        return;
+    match made {
+        Err(_) => {
+            missing_tool("mknod is not available");
+            return;
+        }
+        // Not a missing tool: this user may not make device nodes (no CAP_MKNOD).
+        Ok(s) if !s.success() => {
+            eprintln!("skipped: mknod is not permitted here");
+            return;
+        }
+        Ok(_) => {}
     }
     let r = ex(&[
         OsStr::new("urdf"),
@@ -573,9 +581,17 @@ fn chain_out_is_a_device_node() {
         .arg(&out)
         .args(["c", "1", "3"])
         .status();
-    if !made.is_ok_and(|s| s.success()) {
-        missing_tool("mknod is not available");
-        return;
+    match made {
+        Err(_) => {
+            missing_tool("mknod is not available");
+            return;
+        }
+        // Not a missing tool: this user may not make device nodes (no CAP_MKNOD).
+        Ok(s) if !s.success() => {
+            eprintln!("skipped: mknod is not permitted here");
+            return;
+        }
+        Ok(_) => {}
     }
     let r = ex(&[
         OsStr::new("chain"),
