@@ -415,7 +415,7 @@ fn slot_training_follows_the_moving_reference() {
         );
         t.replace("  report: { return_time: true }\n", "")
     });
-    let hip = 4;
+    let hip = exodyn_generated::cass5::joint::HIP_SAGITTAL;
     let amplitude = 5f64.to_radians();
     let mut worst = 0.0f64;
     let mut reached = 0.0f64;

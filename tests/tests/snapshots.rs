@@ -224,3 +224,26 @@ fn pdrama_system_equations_and_operation_counts() {
     text.push_str(&generated.graph.print_equations(&quantities).unwrap());
     insta::assert_snapshot!(text);
 }
+
+/// The typed layouts name the same indices as the name lists.
+#[test]
+fn layouts_index_the_name_lists() {
+    use exodyn_generated::{cass12, cass5, kong7, pdrama};
+    assert_eq!(cass5::JOINT_NAMES[cass5::joint::KNEE], "knee");
+    assert_eq!(
+        cass5::JOINT_NAMES[cass5::joint::HIP_SAGITTAL],
+        "hip_sagittal"
+    );
+    assert_eq!(cass12::JOINT_NAMES[cass12::joint::R_KNEE], "r_knee");
+    assert_eq!(kong7::JOINT_NAMES[kong7::joint::ANKLE_RIGHT], "ankle_right");
+    assert_eq!(
+        kong7::swing_left::JOINT_NAMES[kong7::swing_left::joint::BASE_PITCH],
+        "base_pitch"
+    );
+    assert_eq!(
+        pdrama::MEASUREMENT_NAMES[pdrama::measurement::F_Z_SH],
+        "f_z_sh"
+    );
+    assert_eq!(pdrama::STATE_NAMES[pdrama::state::F_Z_ROBO], "f_z_robo");
+    assert_eq!(pdrama::INPUT_NAMES[pdrama::input::M_X_HIP], "m_x_hip");
+}

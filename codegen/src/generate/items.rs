@@ -201,6 +201,25 @@ pub(super) fn model_items(model: &Model, d: &Derivation, runtime: &syn::Path) ->
         .as_ref()
         .map_or(String::new(), |p| p.sha256.clone());
     let name = &model.name;
+    // The joints by name: indices into `q`, `qd`, `qdd` and `tau`, with their units.
+    let mut moving: Vec<(usize, &str, Option<&str>)> = model
+        .links
+        .iter()
+        .filter_map(|l| {
+            let unit = match l.joint.kind {
+                crate::description::JointKind::Prismatic => "m",
+                _ => "rad",
+            };
+            l.joint.dof.map(|d| (d, l.joint.name.as_str(), Some(unit)))
+        })
+        .collect();
+    moving.sort_by_key(|j| j.0);
+    let entries: Vec<(&str, Option<&str>)> = moving.iter().map(|j| (j.1, j.2)).collect();
+    let joint_layout = super::index_module(
+        "joint",
+        " The joint coordinates by name: indices into `q`, `qd`, `qdd` and `tau`, with the units of `q`.",
+        &entries,
+    );
     let gravity = model.gravity.map(|v| {
         let a = Literal::f64_unsuffixed(v.abs());
         if v < 0.0 {
@@ -216,6 +235,7 @@ pub(super) fn model_items(model: &Model, d: &Derivation, runtime: &syn::Path) ->
         pub const DOF: usize = #n_lit;
         /// Names of the moving joints, in coordinate order.
         pub const JOINT_NAMES: [&str; #n_lit] = [#(#joints),*];
+        #joint_layout
         /// Names of the links, in model order.
         pub const LINK_NAMES: [&str; #links_lit] = [#(#link_names),*];
         /// Names of the symbolic parameters, in the order of the `p` argument.

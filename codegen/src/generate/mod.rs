@@ -24,6 +24,43 @@ pub use files::{write_files, write_if_changed};
 pub use standalone::{write_crate, CrateOptions, RuntimeDependency, RUNTIME_VERSION};
 pub use system::{generate_system, GeneratedSystem};
 
+/// A typed layout: `pub mod <module>` with one `usize` constant per name, its index,
+/// named by the name in upper case (`knee` → `KNEE`; a name that would repeat an earlier
+/// constant gets its index appended), each documented with the name and, if given, its
+/// unit. Generated code and its readers index arrays by these, never by literals.
+pub(crate) fn index_module(
+    module: &str,
+    doc: &str,
+    entries: &[(&str, Option<&str>)],
+) -> proc_macro2::TokenStream {
+    let module = quote::format_ident!("{}", module);
+    let mut seen = std::collections::BTreeSet::new();
+    let consts = entries.iter().enumerate().map(|(i, (name, unit))| {
+        let mut constant = crate::text::to_identifier(&name.to_uppercase())
+            .unwrap_or_else(|_| format!("ENTRY_{i}"));
+        if !seen.insert(constant.clone()) {
+            constant = format!("{constant}_{i}");
+            seen.insert(constant.clone());
+        }
+        let ident = quote::format_ident!("{}", constant);
+        let line = match unit {
+            Some(u) => format!(" `{}` ({u}).", crate::text::one_line(name)),
+            None => format!(" `{}`.", crate::text::one_line(name)),
+        };
+        let i = proc_macro2::Literal::usize_unsuffixed(i);
+        quote::quote! {
+            #[doc = #line]
+            pub const #ident: usize = #i;
+        }
+    });
+    quote::quote! {
+        #[doc = #doc]
+        pub mod #module {
+            #(#consts)*
+        }
+    }
+}
+
 /// The one lint policy of a module that includes generated code, written on the `mod`
 /// item by every includer (`Builder`'s `models.rs`, the standalone crate's `lib.rs`, the
 /// tests' expression families): emitted literals are exact model values, which clippy's

@@ -692,6 +692,17 @@ fn items(
         " Names of the measurements, in the order of `z`.",
         &s.measurements,
     );
+    let layout = |module: &str, doc: &str, names: &[String]| {
+        let entries: Vec<(&str, Option<&str>)> = names.iter().map(|n| (n.as_str(), None)).collect();
+        super::index_module(module, doc, &entries)
+    };
+    let state_layout = layout("state", " The states by name: indices into `x`.", &s.states);
+    let input_layout = layout("input", " The inputs by name: indices into `u`.", &s.inputs);
+    let measurement_layout = layout(
+        "measurement",
+        " The measurements by name: indices into `z` (and the rows of `h` and `H`).",
+        &s.measurements,
+    );
     let parameters = names_const(
         "PARAMETER_NAMES",
         " Names of the runtime parameters, in the order of `p`.",
@@ -716,8 +727,11 @@ fn items(
         /// The filter period `dt` (s) the formulas were written for.
         pub const PERIOD: f64 = #period;
         #states
+        #state_layout
         #inputs
+        #input_layout
         #measurements
+        #measurement_layout
         #parameters
         /// The description's values of the runtime parameters.
         pub const DEFAULT_PARAMETERS: [f64; #p_lit] = [#(#defaults),*];
