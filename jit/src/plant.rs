@@ -214,12 +214,7 @@ impl JitModel {
                 })
                 .collect()
         };
-        let parameter_names: Vec<String> = derivation
-            .params
-            .iter()
-            .filter_map(|&id| derivation.graph.as_symbol(id))
-            .map(|s| derivation.graph.symbol_info(s).name.clone())
-            .collect();
+        let parameter_names = derivation.parameter_names();
         let flat = |m: &nalgebra::DMatrix<f64>| -> Vec<f64> {
             (0..m.nrows())
                 .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
@@ -249,11 +244,7 @@ impl JitModel {
             frame_names: intern_names(&frame(&slots.poses)),
             jacobian_frame_names: intern_names(&frame(&slots.jacobians)),
             parameter_names: intern_names(&parameter_names),
-            defaults: model
-                .symbolic
-                .iter()
-                .map(|p| model.parameter_value(p))
-                .collect(),
+            defaults: model.parameter_values(),
             linearisation_pose: model.linearisation_pose.clone(),
             lqr: gains,
             full_coordinates: intern_coordinates(&full_coordinates),

@@ -30,6 +30,7 @@ use exodyn_codegen::mechanics::FunctionId;
 use exodyn_codegen::text::one_line;
 use exodyn_jit::system::JitSystem;
 use exodyn_runtime::aquatic::Leg;
+use exodyn_runtime::Hydrodynamics;
 
 use balance::{Run, Support};
 pub use sweep::Progress;
@@ -234,28 +235,6 @@ pub fn simulate_aquatic(loaded: &LoadedScenario) -> Result<Vec<aquatic::AquaticR
         return Err(SimError::WrongKind("aquatic"));
     };
     let model = &loaded.loaded.model;
-    // Each leg's full coordinates (hip, knee, ankle), from its swing sub-model.
-    let leg = |name: &str| -> Option<[usize; 3]> {
-        let spec = model
-            .hydro
-            .as_ref()?
-            .sub_models
-            .iter()
-            .find(|s| s.name == name)?;
-        let sub = model.sub_model(spec).ok()?;
-        let full: Vec<usize> = sub
-            .sub_model_of?
-            .coordinates
-            .into_iter()
-            .flatten()
-            .collect();
-        full.try_into().ok()
-    };
-    let (Some(l), Some(r)) = (leg("swing_left"), leg("swing_right")) else {
-        return Err(SimError::Plant(
-            "the model's swing sub-models do not move three joints each".into(),
-        ));
-    };
     let g = model.gravity.iter().map(|x| x * x).sum::<f64>().sqrt();
     let weight = model.links.iter().map(|k| k.inertial.mass).sum::<f64>() * g;
     let scenario = &loaded.scenario;
@@ -290,12 +269,6 @@ pub fn simulate_aquatic(loaded: &LoadedScenario) -> Result<Vec<aquatic::AquaticR
         (sub("swing_left")?, sub("stance_left")?),
         (sub("swing_right")?, sub("stance_right")?),
     ];
-    let body = aquatic::Body {
-        model: plant::compile(model)?,
-        description: model,
-        legs: [l, r],
-        weight,
-    };
     let dofs = (
         legs[0].0 .0.dof(),
         legs[0].1 .0.dof(),
@@ -311,6 +284,30 @@ pub fn simulate_aquatic(loaded: &LoadedScenario) -> Result<Vec<aquatic::AquaticR
     if dofs != (6, 3, 6, 3) {
         return Err(unsupported());
     }
+    // Each leg's full coordinates (hip, knee, ankle), from its swing sub-model (after
+    // its planar base).
+    let leg_coordinates = |swing: &SubModel| -> Option<[usize; 3]> {
+        let full: Vec<usize> = swing
+            .0
+            .plant::<6>()?
+            .full_coordinates()
+            .iter()
+            .flatten()
+            .copied()
+            .collect();
+        full.try_into().ok()
+    };
+    let (Some(l), Some(r)) = (leg_coordinates(&legs[0].0), leg_coordinates(&legs[1].0)) else {
+        return Err(SimError::Plant(
+            "the model's swing sub-models do not move three joints each".into(),
+        ));
+    };
+    let body = aquatic::Body {
+        model: plant::compile(model)?,
+        description: model,
+        legs: [l, r],
+        weight,
+    };
     let leg = |(swing, stance): &(SubModel, SubModel)| {
         let (Some(w), Some(s)) = (swing.0.plant::<6>(), stance.0.plant::<3>()) else {
             return Err(unsupported());

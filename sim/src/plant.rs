@@ -48,6 +48,12 @@ pub fn balance(model: &Model, push_points: &[String]) -> Result<Arc<JitModel>, S
             model.dof()
         )));
     }
+    if model.lqr.is_none() {
+        return Err(SimError::Plant(format!(
+            "{}: a balance scenario needs the model's `control: lqr:` section",
+            model.source
+        )));
+    }
     let model = model.balance_plant(push_points);
     let jit = compile(&model)?;
     let mut needed = vec![
@@ -60,12 +66,6 @@ pub fn balance(model: &Model, push_points: &[String]) -> Result<Arc<JitModel>, S
     ];
     needed.extend(push_points.iter().map(|p| FunctionId::Jacobian(p.clone())));
     require(&jit, &needed)?;
-    if model.lqr.is_none() {
-        return Err(SimError::Plant(format!(
-            "{}: a balance scenario needs the model's `control: lqr:` section",
-            model.source
-        )));
-    }
     Ok(jit)
 }
 

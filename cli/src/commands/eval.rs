@@ -387,11 +387,7 @@ impl Evaluator {
             dof: model.dof(),
             function,
             ranges,
-            params: model
-                .symbolic
-                .iter()
-                .map(|p| model.parameter_value(p))
-                .collect(),
+            params: model.parameter_values(),
         })
     }
 

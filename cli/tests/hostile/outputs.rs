@@ -537,25 +537,33 @@ fn urdf_out_overwrites_a_previous_file() {
 /// scratch directory): writing through a temporary file and a rename replaces the
 /// device with a regular file; for the real `/dev/null`, as root, that breaks the
 /// machine. The node must stay a device.
-#[test]
-fn urdf_out_is_a_device_node() {
-    let dir = scratch("urdf_device");
-    let out = dir.join("null");
-    let made = Command::new("mknod")
-        .arg(&out)
+/// Makes a character device like `/dev/null` at `path`; false (the case skipped, or a
+/// failure under `CI` when `mknod` is missing) when it cannot.
+fn null_device(path: &Path) -> bool {
+    match Command::new("mknod")
+        .arg(path)
         .args(["c", "1", "3"])
-        .status();
-    match made {
+        .status()
+    {
         Err(_) => {
             missing_tool("mknod is not available");
-            return;
+            false
         }
         // Not a missing tool: this user may not make device nodes (no CAP_MKNOD).
         Ok(s) if !s.success() => {
             eprintln!("skipped: mknod is not permitted here");
-            return;
+            false
         }
-        Ok(_) => {}
+        Ok(_) => true,
+    }
+}
+
+#[test]
+fn urdf_out_is_a_device_node() {
+    let dir = scratch("urdf_device");
+    let out = dir.join("null");
+    if !null_device(&out) {
+        return;
     }
     let r = ex(&[
         OsStr::new("urdf"),
@@ -577,21 +585,8 @@ fn urdf_out_is_a_device_node() {
 fn chain_out_is_a_device_node() {
     let dir = scratch("chain_device");
     let out = dir.join("null");
-    let made = Command::new("mknod")
-        .arg(&out)
-        .args(["c", "1", "3"])
-        .status();
-    match made {
-        Err(_) => {
-            missing_tool("mknod is not available");
-            return;
-        }
-        // Not a missing tool: this user may not make device nodes (no CAP_MKNOD).
-        Ok(s) if !s.success() => {
-            eprintln!("skipped: mknod is not permitted here");
-            return;
-        }
-        Ok(_) => {}
+    if !null_device(&out) {
+        return;
     }
     let r = ex(&[
         OsStr::new("chain"),

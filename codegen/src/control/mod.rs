@@ -135,11 +135,7 @@ pub fn linearise(model: &Model, pose: &[f64]) -> Result<(DMatrix<f64>, DMatrix<f
         )))?;
     let tape = Tape::new(&d.graph, &f.roots())
         .map_err(|e| LqrError::Derivation(DerivationError::Symbolic(e)))?;
-    let defaults: Vec<f64> = model
-        .symbolic
-        .iter()
-        .map(|p| model.parameter_value(p))
-        .collect();
+    let defaults = model.parameter_values();
     let values = tape
         .eval(
             &d.graph,

@@ -226,6 +226,21 @@ impl QuantityKind {
         QuantityKind::CassForm,
     ];
 
+    /// What a simulated plant is derived with: its kinematics, centre of mass and
+    /// Jacobians, and the rigid-body dynamics (a balance plant adds the linearisation,
+    /// a sub-model [`QuantityKind::HYDRO`]).
+    pub const PLANT: [QuantityKind; 9] = [
+        QuantityKind::Kinematics,
+        QuantityKind::CentreOfMass,
+        QuantityKind::CentreOfMassJacobian,
+        QuantityKind::Jacobians,
+        QuantityKind::MassMatrix,
+        QuantityKind::Coriolis,
+        QuantityKind::Gravity,
+        QuantityKind::InverseDynamics,
+        QuantityKind::ForwardDynamics,
+    ];
+
     /// The hydrodynamic quantities, generated for the sub-models of a model's
     /// `hydrodynamics:` section (never listed in `generate:`).
     pub const HYDRO: [QuantityKind; 3] = [
@@ -520,18 +535,8 @@ impl Model {
                 model.jacobian_frames.push(p.clone());
             }
         }
-        model.quantities = vec![
-            QuantityKind::Kinematics,
-            QuantityKind::CentreOfMass,
-            QuantityKind::CentreOfMassJacobian,
-            QuantityKind::Jacobians,
-            QuantityKind::MassMatrix,
-            QuantityKind::Coriolis,
-            QuantityKind::Gravity,
-            QuantityKind::InverseDynamics,
-            QuantityKind::ForwardDynamics,
-            QuantityKind::Linearisation,
-        ];
+        model.quantities = QuantityKind::PLANT.to_vec();
+        model.quantities.push(QuantityKind::Linearisation);
         model
     }
 
@@ -543,6 +548,15 @@ impl Model {
             ParameterField::Com(k) => i.com[k.min(2)],
             ParameterField::Inertia(a, b) => i.inertia[a.min(2)][b.min(2)],
         }
+    }
+
+    /// Every symbolic parameter's value ([`Model::parameter_value`]), in the order of the
+    /// generated functions' `p` argument.
+    pub fn parameter_values(&self) -> Vec<f64> {
+        self.symbolic
+            .iter()
+            .map(|p| self.parameter_value(p))
+            .collect()
     }
 
     /// Checks the structural invariants the later stages rely on, for models built in

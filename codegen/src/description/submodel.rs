@@ -306,17 +306,7 @@ impl Model {
             }
         });
         let tip_name = self.links[spec.tip].name.clone();
-        let mut quantities = vec![
-            QuantityKind::Kinematics,
-            QuantityKind::CentreOfMass,
-            QuantityKind::CentreOfMassJacobian,
-            QuantityKind::Jacobians,
-            QuantityKind::MassMatrix,
-            QuantityKind::Coriolis,
-            QuantityKind::Gravity,
-            QuantityKind::InverseDynamics,
-            QuantityKind::ForwardDynamics,
-        ];
+        let mut quantities = QuantityKind::PLANT.to_vec();
         if hydro.is_some() {
             quantities.extend(QuantityKind::HYDRO);
         }

@@ -17,12 +17,7 @@ pub(super) fn model_items(model: &Model, d: &Derivation, runtime: &syn::Path) ->
     let links_lit = Literal::usize_unsuffixed(link_names.len());
     let p = model.symbolic.len();
     let p_lit = Literal::usize_unsuffixed(p);
-    let param_names: Vec<String> = d
-        .params
-        .iter()
-        .filter_map(|&id| d.graph.as_symbol(id))
-        .map(|s| d.graph.symbol_info(s).name.clone())
-        .collect();
+    let param_names = d.parameter_names();
     let defaults: Vec<TokenStream> = model
         .symbolic
         .iter()

@@ -234,7 +234,7 @@ pub fn generate(model: &Model, options: &Options) -> Result<Generated, GenerateE
         .gravity
         .iter()
         .copied()
-        .chain(model.symbolic.iter().map(|p| model.parameter_value(p)));
+        .chain(model.parameter_values());
     if let Some(value) = literals.into_iter().find(|v| !v.is_finite()) {
         return Err(GenerateError::Emit(EmitError::NonFiniteConstant {
             function: "(model constants)".into(),

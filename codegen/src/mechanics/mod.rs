@@ -218,6 +218,15 @@ pub fn estimated_nodes(model: &Model) -> usize {
 }
 
 impl Derivation {
+    /// The symbolic parameters' names, in the order of the `p` argument.
+    pub fn parameter_names(&self) -> Vec<String> {
+        self.params
+            .iter()
+            .filter_map(|&id| self.graph.as_symbol(id))
+            .map(|s| self.graph.symbol_info(s).name.clone())
+            .collect()
+    }
+
     /// Derives every quantity the model asks for, within [`DEFAULT_NODE_LIMIT`] nodes.
     ///
     /// # Errors
